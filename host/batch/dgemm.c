@@ -69,3 +69,10 @@ pd_status pd_dgemm_measure(pd_context *ctx, int n, int threads, double min_secon
     snprintf(out->coretype_env, sizeof out->coretype_env, "%s", env ? env : "");
     return PD_OK;
 }
+
+int pd_blas_pin_single_thread(void)
+{
+    int before = openblas_get_num_threads();
+    if (before != 1) openblas_set_num_threads(1);
+    return before;
+}

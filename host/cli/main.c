@@ -2,13 +2,18 @@
  *
  * After the subcommand: an interruption (pd_cli_catch_signals) exits 128 + the
  * signal number, and a failed write to standard output (a full disk behind a
- * redirection, a closed pipe) exits 1 with the reason. */
+ * redirection, a closed pipe) exits 1 with the reason.
+ *
+ * Before the subcommands that parallelize with OpenMP (run, merge, life, damage), OpenBLAS is set
+ * to one thread (pd_blas_pin_single_thread, docs/cli.md "Threads"): no oversubscription, and
+ * results that do not depend on the core count. `pavedyn bench` sets its own DGEMM thread count. */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
+#include "pd_bench.h"
 
 typedef struct {
     const char *name;
@@ -21,6 +26,15 @@ static const pd_cli_entry COMMANDS[] = {
 #include "pd_cli_commands.h"
 #undef PD_CLI_COMMAND
 };
+
+/* the subcommands whose CHOLMOD/LAPACK calls run beside (or inside) OpenMP threads */
+static int pins_blas(const char *name)
+{
+    static const char *const PIN[] = { "run", "merge", "life", "damage" };
+    for (size_t i = 0; i < sizeof PIN / sizeof PIN[0]; i++)
+        if (strcmp(name, PIN[i]) == 0) return 1;
+    return 0;
+}
 
 static void usage(FILE *fp)
 {
@@ -49,6 +63,7 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < sizeof COMMANDS / sizeof COMMANDS[0]; i++)
         if (strcmp(argv[1], COMMANDS[i].name) == 0) {
+            if (pins_blas(argv[1])) pd_blas_pin_single_thread();
             int code = COMMANDS[i].fn(argc - 1, argv + 1);
             int sig = pd_cli_signal_caught();
             if (sig) {

@@ -47,3 +47,7 @@ pd_add_script_test(NAME batch_damage_default SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}
 pd_add_test(NAME batch_traffic SOURCES test_traffic.c LABELS unit TIMEOUT 300)
 pd_add_script_test(NAME batch_traffic_cli SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/cli_traffic.sh" LABELS cli TIMEOUT 600)
 pd_add_script_test(NAME batch_pavements_cli SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/cli_pavements.sh" LABELS cli TIMEOUT 900)
+
+# OpenBLAS pinned to one thread by the CLI: results independent of OPENBLAS_NUM_THREADS (docs/cli.md "Threads")
+pd_add_script_test(NAME batch_blas_threads SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/cli_blas_threads.sh" LABELS cli
+                   TIMEOUT 600)
