@@ -80,8 +80,10 @@ static int extra_create(pd_context *ctx, const pd_study *s, const pd_fleet *f, i
     return rc;
 }
 
-/* One batch through every extra pavement's damage stage and blocks. */
-static int extra_add(extra_pavements *x, const pd_realization_result *rr, const pd_realization *pp, size_t n)
+/* One batch through every extra pavement's damage stage and blocks; res (rank 0's outputs, else
+ * NULL): its rows into /pavements/NAME/realizations. */
+static int extra_add(extra_pavements *x, const pd_realization_result *rr, const pd_realization *pp, size_t n,
+                     pd_results *res)
 {
     int rc = PD_OK;
     for (int k = 0; k < x->n && !rc; k++) {
@@ -89,8 +91,39 @@ static int extra_add(extra_pavements *x, const pd_realization_result *rr, const 
         pd_fleet_damage_rows dr;
         if (!rc) pd_fleet_damage_last_rows(x->d[k], &dr);
         if (!rc) rc = pd_fleet_blocks_add(x->b[k], rr, n, dr.damage_per_pass);
+        if (!rc && res) rc = pd_results_damage_append(res, x->d[k]);
     }
     return rc;
+}
+
+/* A new round of a rank > 0 or a shard under the stop rule: every extra pavement's accumulators
+ * and blocks start empty, like the first's. */
+static int extra_reset(pd_context *ctx, extra_pavements *x)
+{
+    int rc = PD_OK;
+    for (int k = 0; k < x->n; k++) {
+        pd_fleet_damage_reset(x->d[k]);
+        pd_fleet_blocks_destroy(x->b[k]);
+        x->b[k] = NULL;
+        int rc2 = pd_fleet_blocks_create(ctx, x->s[k], &x->b[k]);
+        if (!rc) rc = rc2;
+    }
+    return rc;
+}
+
+/* Every pavement's damage stage and blocks in pavement order (the first's, then xp's), for the
+ * partial results (pd_partial_finish_n, pd_partial_merge_n); the count (1 without a damage stage). */
+static int all_pavements(pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp, pd_fleet_damage **d,
+                         pd_fleet_blocks **b)
+{
+    int n = 1;
+    d[0] = dmg;
+    b[0] = blk;
+    for (int k = 0; xp && k < xp->n; k++, n++) {
+        d[n] = xp->d[k];
+        b[n] = xp->b[k];
+    }
+    return n;
 }
 
 static int extra_close(extra_pavements *x)
@@ -556,7 +589,7 @@ static double stop_metric(const pd_fleet_blocks *blk, const extra_pavements *xp)
  * accumulator (rows included). */
 static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
                        double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                       const pd_fleet_damage *dmg, const pd_fleet_blocks *blk)
+                       pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
 {
     pd_partial_info pi;
     memset(&pi, 0, sizeof pi);
@@ -571,7 +604,11 @@ static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, lon
     pi.flops = flops;
     pi.seconds = seconds;
     int rc = pd_study_hash(ctx, s, &pi.study_hash);
-    return rc ? rc : pd_partial_finish(part, &pi, st, dmg, blk);
+    pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
+    pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
+    int n = all_pavements(dmg, blk, xp, d, b);
+    return rc ? rc
+              : pd_partial_finish_n(part, &pi, st, (const pd_fleet_damage *const *)d, (const pd_fleet_blocks *const *)b, n);
 }
 
 /* Encoded partial results (one finished part, or segments back to back) into the partial results
@@ -593,9 +630,9 @@ static int write_part(pd_context *ctx, const char *path, const unsigned char *by
  * the context's message (rank 0 reports it). */
 static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_partial *part, int rc, long first,
                       long next, double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                      const pd_fleet_damage *dmg, const pd_fleet_blocks *blk)
+                      pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
 {
-    if (!rc) rc = finish_part(ctx, s, part, first, next, sc->ranks, steps, kern, flops, seconds, st, dmg, blk);
+    if (!rc) rc = finish_part(ctx, s, part, first, next, sc->ranks, steps, kern, flops, seconds, st, dmg, blk, xp);
     size_t len = 0;
     const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
     const char *msg = pd_context_last_error(ctx);
@@ -607,12 +644,16 @@ static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_p
 /* Encoded partial results (a shard, a rank's message) checked against the study and merged after
  * the ranges merged so far: accumulators, rows into res, counters cnt {steps, kernel s, flops}. */
 static int merge_part(pd_context *ctx, const pd_study *s, const unsigned char *bytes, size_t len, const char *what,
-                      pd_fleet_stats *st, pd_fleet_damage *dmg, pd_fleet_blocks *blk, pd_results *res, double cnt[3])
+                      pd_fleet_stats *st, pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp,
+                      pd_results *res, double cnt[3])
 {
     pd_partial_info pi;
     int rc = pd_partial_read_info(ctx, bytes, len, &pi);
     if (!rc) rc = pd_partial_check(ctx, s, &pi, what);
-    if (!rc) rc = pd_partial_merge(ctx, bytes, len, st, dmg, blk, res);
+    pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
+    pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
+    int n = all_pavements(dmg, blk, xp, d, b);
+    if (!rc) rc = pd_partial_merge_n(ctx, bytes, len, st, d, b, n, res);
     if (!rc) {
         cnt[0] += pi.vehicle_steps;
         cnt[1] += pi.kernel_seconds;
@@ -624,7 +665,8 @@ static int merge_part(pd_context *ctx, const pd_study *s, const unsigned char *b
 /* Rank 0: the partial results of ranks 1 .. N-1 in rank (= index) order, merged (merge_part); a
  * rank's failure or a failed transfer: its status with the message in err. */
 static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_fleet_stats *st, pd_fleet_damage *dmg,
-                        pd_fleet_blocks *blk, pd_results *res, double cnt[3], char *err, size_t errlen)
+                        pd_fleet_blocks *blk, const extra_pavements *xp, pd_results *res, double cnt[3], char *err,
+                        size_t errlen)
 {
     int rc = PD_OK;
     for (int k = 1; k < sc->ranks && !rc; k++) {
@@ -639,7 +681,7 @@ static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd
             snprintf(err, errlen, "rank %d: %.900s", k, len ? (const char *)bytes : "failed");
             rc = status == PD_EXIT_INPUT ? PD_ERR_PARSE : PD_ERR_IO;
         } else {
-            rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, res, cnt);
+            rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, xp, res, cnt);
         }
         free(bytes);
     }
@@ -780,12 +822,6 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                                                  "not with --shard");
         goto done;
     }
-    if (s->npavements > 1 && (sc->ranks > 1 || sc->shard_n > 0 || sc->checkpoint || sc->resume || sc->nparts > 0)) {
-        code = pd_cli_fail(PD_EXIT_INPUT, sc->nparts > 0 ? "merge" : "run",
-                           "a study with several pavements runs in one process: not under mpirun, not with --shard, "
-                           "--checkpoint, --resume or pavedyn merge (this version)");
-        goto done;
-    }
     if (nreal > 0) s->realizations = nreal;
     if (seed != UINT64_MAX) s->seed = seed;
     if (batch > 0) s->batch_size = batch;
@@ -869,10 +905,16 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         const int root = sc->rank == 0 && !shard; /* writes the outputs */
         pd_partial *part = NULL; /* the rows and the state a rank > 0 sends to rank 0, or a shard's */
         if (!rc && (!root || sc->checkpoint)) {
-            pd_damage_info di;
-            size_t P = 0;
-            if (dmg && pd_damage_plan_info(pd_fleet_damage_plan(dmg), &di) == PD_OK) P = di.n_points;
-            rc = pd_partial_create(ctx, s, save_forces, P, &part);
+            /* every pavement's response points (its damage rows in the partial) */
+            size_t P[PD_STUDY_MAX_PAVEMENTS] = { 0 };
+            int np = 1;
+            for (int k = 0; dmg && k < 1 + xp.n; k++) {
+                pd_damage_info di;
+                const pd_fleet_damage *dk = k ? xp.d[k - 1] : dmg;
+                if (pd_damage_plan_info(pd_fleet_damage_plan(dk), &di) == PD_OK) P[k] = di.n_points;
+                np = k + 1;
+            }
+            rc = pd_partial_create_n(ctx, s, save_forces, np, P, &part);
         }
         pd_results_info info = { pd_backend_name(pd_backend_kind_of(b)), pd_backend_device(b), 0.0, save_forces };
         /* the output folder (mkdir -p) only now that the input is known to be good;
@@ -915,7 +957,10 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         double elapsed = 0.0, last_ck = 0.0;
         if (!rc && ck_bytes) {
             /* --resume: the checkpoint's rows into the outputs, its accumulators merged; on from its end */
-            rc = pd_partial_merge(ctx, ck_bytes, ck_len, st, dmg, blk, res);
+            pd_fleet_damage *dk[PD_STUDY_MAX_PAVEMENTS];
+            pd_fleet_blocks *bk[PD_STUDY_MAX_PAVEMENTS];
+            int nk = all_pavements(dmg, blk, &xp, dk, bk);
+            rc = pd_partial_merge_n(ctx, ck_bytes, ck_len, st, dk, bk, nk, res);
             if (!rc && part) rc = pd_partial_add_rows_from(part, ck_bytes, ck_len);
             first = (long)ck_info.next;
             steps += ck_info.vehicle_steps;
@@ -972,13 +1017,15 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 if (!rc && root) rc = pd_results_append(res, rr, pp, n);
                 if (!rc && dmg) rc = pd_fleet_damage_add(dmg, rr, pp, n);
                 if (!rc && dmg && root) rc = pd_results_damage_append(res, dmg);
+                pd_fleet_damage_rows dr[PD_STUDY_MAX_PAVEMENTS];
                 if (!rc) {
-                    pd_fleet_damage_rows dr;
-                    pd_fleet_damage_last_rows(dmg, &dr);
-                    rc = pd_fleet_blocks_add(blk, rr, n, dmg ? dr.damage_per_pass : NULL);
-                    if (!rc && part) rc = pd_partial_add_rows(part, rr, pp, n, dmg ? &dr : NULL);
+                    pd_fleet_damage_last_rows(dmg, &dr[0]);
+                    rc = pd_fleet_blocks_add(blk, rr, n, dmg ? dr[0].damage_per_pass : NULL);
                 }
-                if (!rc && xp.n) rc = extra_add(&xp, rr, pp, n);
+                if (!rc && xp.n) rc = extra_add(&xp, rr, pp, n, root ? res : NULL);
+                /* the partial: every pavement's damage rows (pavement order) */
+                for (int k = 0; !rc && k < xp.n; k++) pd_fleet_damage_last_rows(xp.d[k], &dr[k + 1]);
+                if (!rc && part) rc = pd_partial_add_rows(part, rr, pp, n, dmg ? dr : NULL);
                 pd_fleet_run_stats rs;
                 pd_fleet_last_run(f, &rs);
                 steps += rs.lane_steps;
@@ -991,7 +1038,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 elapsed = now_since(t0);
                 if (!rc && sc->checkpoint && next < end && next % bs == 0 && elapsed - last_ck >= sc->checkpoint_every_s) {
                     /* --checkpoint: every accumulator, the rows so far and the next index, atomically */
-                    rc = finish_part(ctx, s, part, 0, next, 1, steps, kern, flops, elapsed, st, dmg, blk);
+                    rc = finish_part(ctx, s, part, 0, next, 1, steps, kern, flops, elapsed, st, dmg, blk, &xp);
                     if (!rc) {
                         size_t len = 0;
                         const unsigned char *bytes = pd_partial_bytes(part, &len);
@@ -1010,7 +1057,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 if (shard) {
                     /* --shard: this round's part of the shard, a segment of its file (pavedyn merge
                      * applies the rule at the round ends: docs/batch.md "Stop rule") */
-                    if (!rc) rc = finish_part(ctx, s, part, lo, hi, 1, steps, kern, flops, elapsed, st, dmg, blk);
+                    if (!rc) rc = finish_part(ctx, s, part, lo, hi, 1, steps, kern, flops, elapsed, st, dmg, blk, &xp);
                     if (!rc) {
                         size_t len = 0;
                         const unsigned char *bytes = pd_partial_bytes(part, &len);
@@ -1025,7 +1072,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                         }
                     }
                 } else {
-                    send_part(ctx, sc, s, part, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk);
+                    send_part(ctx, sc, s, part, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk, &xp);
                     sent = 1;
                 }
                 /* the next round starts empty: its state and rows are sent on their own */
@@ -1038,10 +1085,11 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 blk = NULL;
                 int rc2 = pd_fleet_stats_create(ctx, s, &st);
                 if (!rc2) rc2 = pd_fleet_blocks_create(ctx, s, &blk);
+                if (!rc2) rc2 = extra_reset(ctx, &xp);
                 if (!rc) rc = rc2;
             } else if (sc->ranks > 1 && !rc) {
                 double cnt[3] = { steps, kern, flops };
-                rc = gather_ranks(ctx, sc, s, st, dmg, blk, res, cnt, mpi_err, sizeof mpi_err);
+                rc = gather_ranks(ctx, sc, s, st, dmg, blk, &xp, res, cnt, mpi_err, sizeof mpi_err);
                 steps = cnt[0];
                 kern = cnt[1];
                 flops = cnt[2];
@@ -1073,7 +1121,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 else snprintf(sfile, sizeof sfile, "%s", file);
             }
             run_args_of(args, sizeof args, s, sets.v, sets.n, save_forces, backend, stem, sc);
-            if (!rc && !rounds) rc = finish_part(ctx, s, part, first, end, 1, steps, kern, flops, elapsed, st, dmg, blk);
+            if (!rc && !rounds) rc = finish_part(ctx, s, part, first, end, 1, steps, kern, flops, elapsed, st, dmg, blk, &xp);
             if (!rc) {
                 size_t len = nsegs;
                 const unsigned char *bytes = rounds ? segs : pd_partial_bytes(part, &len);
@@ -1105,7 +1153,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         }
         if (!root && !shard) {
             /* a rank > 0: its rows and accumulators to rank 0, or its failure (round by round: sent) */
-            if (!sent) send_part(ctx, sc, s, part, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk);
+            if (!sent) send_part(ctx, sc, s, part, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk, &xp);
             code = rc ? PD_EXIT_FAIL : PD_EXIT_OK;
         }
         if (!root) {
@@ -1128,18 +1176,19 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                     pd_partial_info pi;
                     rc = pd_partial_segment(ctx, sc->part_bytes[k] + off, sc->part_len[k] - off, &one);
                     if (!rc) rc = pd_partial_read_info(ctx, sc->part_bytes[k] + off, one, &pi);
-                    if (!rc) rc = merge_part(ctx, s, sc->part_bytes[k] + off, one, sc->part_name[k], st, dmg, blk, res, cnt);
+                    if (!rc)
+                        rc = merge_part(ctx, s, sc->part_bytes[k] + off, one, sc->part_name[k], st, dmg, blk, &xp, res, cnt);
                     off += one;
                     long next = (long)pi.next;
                     if (!rc && sc->target_rse > 0.0 && (next % round_len == 0 || next == s->realizations) &&
-                        stop_metric(blk, NULL) < sc->target_rse) {
+                        stop_metric(blk, &xp) < sc->target_rse) {
                         stopped = 1;
                         stopped_by = "target_rse";
                         done_total = next;
                     }
                 }
             }
-            if (!rc && !rounds) rc = gather_ranks(ctx, sc, s, st, dmg, blk, res, cnt, mpi_err, sizeof mpi_err);
+            if (!rc && !rounds) rc = gather_ranks(ctx, sc, s, st, dmg, blk, &xp, res, cnt, mpi_err, sizeof mpi_err);
             steps = cnt[0];
             kern = cnt[1];
             flops = cnt[2];
@@ -1150,6 +1199,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         if (!rc) {
             info.seconds = elapsed;
             rc = dmg ? pd_results_damage_summary(res, dmg) : PD_OK;
+            /* several pavements: /pavements/NAME/damage of the others */
+            for (int k = 0; k < xp.n && !rc; k++) rc = pd_results_damage_summary(res, xp.d[k]);
             if (!rc) rc = pd_results_finish(res, st, &info);
             if (!rc && dmg) rc = pd_results_damage_csv(res, dmg);
             /* several pavements: STEM_<pavement>_damage*.csv, _stress_*.csv of the others */
@@ -1165,6 +1216,11 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 char note2[512] = "";
                 rc = pd_results_damage_figures(res, dmg, note2, sizeof note2);
                 if (!note[0]) snprintf(note, sizeof note, "%s", note2);
+                /* several pavements: STEM_<pavement>_damage_*.png, _stress_history.png of the others */
+                for (int k = 0; k < xp.n && !rc; k++) {
+                    rc = pd_results_damage_figures(res, xp.d[k], note2, sizeof note2);
+                    if (!note[0]) snprintf(note, sizeof note, "%s", note2);
+                }
             }
             if (!rc) rc = pd_results_convergence_figure(res, blk, note, sizeof note);
             if (!rc) rc = pd_cli_figures(res, stem, &made, note, sizeof note);

@@ -7,19 +7,24 @@
  *   header   magic "PDPARTL1", byte-order mark 0x01020304, format version, build id (64 bytes),
  *            study hash, seed, the study's realizations, the range [first, next), stats_block,
  *            stations per slab, response points, flags (damage, forces, rows), ranks, the
- *            counters (vehicle steps, kernel seconds, flops, wall seconds)
+ *            counters (vehicle steps, kernel seconds, flops, wall seconds), the pavements of the
+ *            damage stage and each one's response points (format version 3)
  *   rows     u64 length, then batches: u64 n (0 ends), n per-realization rows in index order (the
- *            rows of STEM.h5 /realizations, the damage rows, the forces with --save-forces)
+ *            rows of STEM.h5 /realizations, the forces with --save-forces, then the damage rows of
+ *            every pavement in pavement order)
  *   state    u64 length, then the accumulators: fleet statistics (exact sums in canonical form,
- *            sparse histograms, the first diverged), damage accumulators (exact sums, sparse
- *            histograms, the sample history's realization and forces), the statistics blocks.
+ *            sparse histograms, the first diverged), then per pavement in pavement order its
+ *            damage accumulators (exact sums, sparse histograms, the sample history's realization
+ *            and forces) and its statistics blocks (one set of blocks without a damage stage).
  * A file's /partial may hold several such partials back to back (format version 2): the segments of
  * a shard run with the stop rule, one per round of blocks, that pavedyn merge takes one by one.
  * Merging the states of consecutive ranges in increasing order gives bitwise the accumulators of
  * one run over their union: the sums are exact, the histograms integer, and the index-ordered
- * lists (diverged, block records) are concatenated in range order.
+ * lists (diverged, block records) are concatenated in range order. Version 3 (several pavements,
+ * [pavement.NAME]) refuses the files of version 2, which held the first pavement only.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -269,7 +274,9 @@ pd_status pd_study_hash(pd_context *ctx, const pd_study *s, uint64_t *out)
     const pd_study_damage *dm = &s->damage;
     fnv_i(&f, dm->enabled);
     if (dm->enabled && !rc) rc = fnv_damage(ctx, &f, dm);
-    /* several pavements (issue 11): hashed only when there are several, so a study with one keeps its hash */
+    /* several pavements (issue 11): hashed only when there are several, so a study with one keeps its
+     * hash; then the first pavement's name too (it names the outputs: `pavements`, /pavements/NAME) */
+    if (s->npavements > 1) fnv_s(&f, s->pavement_name[0]);
     for (int k = 1; k < s->npavements && k < PD_STUDY_MAX_PAVEMENTS && !rc; k++) {
         const pd_study_damage *e = &s->pavement_extra[k - 1];
         fnv_s(&f, s->pavement_name[k]);
@@ -293,14 +300,24 @@ struct pd_partial {
     const pd_study *s;
     int save_forces, damage;
     size_t nst;
-    size_t P;
+    int npav;                          /* pavements with a damage stage (0 without [pavement]) */
+    size_t P[PD_STUDY_MAX_PAVEMENTS];  /* response points of each pavement's damage plan */
     pd_bytes rows, out;
     int finished;
 };
 
 pd_status pd_partial_create(pd_context *ctx, const pd_study *s, int save_forces, size_t n_points, pd_partial **out)
 {
-    if (!ctx || !s || !out) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_create: NULL argument");
+    return pd_partial_create_n(ctx, s, save_forces, 1, &n_points, out);
+}
+
+pd_status pd_partial_create_n(pd_context *ctx, const pd_study *s, int save_forces, int npav, const size_t *n_points,
+                              pd_partial **out)
+{
+    if (!ctx || !s || !out || (s->damage.enabled && !n_points))
+        return pd_error(ctx, PD_ERR_INVALID, "pd_partial_create: NULL argument");
+    if (s->damage.enabled && (npav < 1 || npav > PD_STUDY_MAX_PAVEMENTS || npav > (s->npavements > 1 ? s->npavements : 1)))
+        return pd_error(ctx, PD_ERR_INVALID, "pd_partial_create: %d pavements, the study has %d", npav, s->npavements);
     pd_partial *p = pd_calloc(ctx, 1, sizeof *p);
     if (!p) return PD_ERR_NOMEM;
     p->ctx = ctx;
@@ -308,7 +325,8 @@ pd_status pd_partial_create(pd_context *ctx, const pd_study *s, int save_forces,
     p->save_forces = save_forces;
     p->damage = s->damage.enabled;
     p->nst = (size_t)pd_study_stations_per_slab(s);
-    p->P = n_points;
+    p->npav = p->damage ? npav : 0;
+    for (int k = 0; k < p->npav; k++) p->P[k] = n_points[k];
     p->rows.ctx = p->out.ctx = ctx;
     *out = p;
     return PD_OK;
@@ -327,8 +345,9 @@ pd_status pd_partial_add_rows(pd_partial *p, const pd_realization_result *res, c
 {
     if (!p || (n && (!res || !par))) return pd_error(p ? p->ctx : NULL, PD_ERR_INVALID, "pd_partial_add_rows: NULL argument");
     if (n == 0) return PD_OK;
-    if (p->damage && (!dr || dr->n != n || dr->n_points != p->P))
-        return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_add_rows: damage rows of another batch");
+    for (int q = 0; q < p->npav; q++)
+        if (!dr || dr[q].n != n || dr[q].n_points != p->P[q])
+            return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_add_rows: damage rows of another batch (pavement %d)", q + 1);
     pd_bytes *b = &p->rows;
     pd_bytes_u64(b, n);
     for (size_t k = 0; k < n; k++) {
@@ -348,16 +367,19 @@ pd_status pd_partial_add_rows(pd_partial *p, const pd_realization_result *res, c
             pd_bytes_u64(b, nf);
             pd_bytes_put(b, r->forces_n, nf * sizeof(double));
         }
-        if (p->damage) {
-            pd_bytes_f64(b, dr->damage_per_pass[k]);
-            pd_bytes_f64(b, dr->damage_per_pass_static[k]);
-            pd_bytes_f64(b, dr->damage_total[k]);
-            pd_bytes_f64(b, dr->peak_stress_pa[k]);
-            pd_bytes_i64(b, dr->critical_point[k]);
-            pd_bytes_put(b, dr->point + k * p->P, p->P * sizeof(double));
-            pd_bytes_put(b, dr->point_static + k * p->P, p->P * sizeof(double));
-            pd_bytes_put(b, dr->region + k * PD_DAMAGE_REGIONS, PD_DAMAGE_REGIONS * sizeof(double));
-            pd_bytes_put(b, dr->region_static + k * PD_DAMAGE_REGIONS, PD_DAMAGE_REGIONS * sizeof(double));
+        /* the damage rows of every pavement, in pavement order (format version 3) */
+        for (int q = 0; q < p->npav; q++) {
+            const pd_fleet_damage_rows *w = &dr[q];
+            size_t P = p->P[q];
+            pd_bytes_f64(b, w->damage_per_pass[k]);
+            pd_bytes_f64(b, w->damage_per_pass_static[k]);
+            pd_bytes_f64(b, w->damage_total[k]);
+            pd_bytes_f64(b, w->peak_stress_pa[k]);
+            pd_bytes_i64(b, w->critical_point[k]);
+            pd_bytes_put(b, w->point + k * P, P * sizeof(double));
+            pd_bytes_put(b, w->point_static + k * P, P * sizeof(double));
+            pd_bytes_put(b, w->region + k * PD_DAMAGE_REGIONS, PD_DAMAGE_REGIONS * sizeof(double));
+            pd_bytes_put(b, w->region_static + k * PD_DAMAGE_REGIONS, PD_DAMAGE_REGIONS * sizeof(double));
         }
     }
     return b->bad ? PD_ERR_NOMEM : PD_OK;
@@ -371,13 +393,27 @@ typedef struct {
     int64_t stats_block, nst, P;
     int32_t damage, save_forces, has_rows, ranks;
     double steps, kernel_s, flops, seconds;
+    /* format version 3: the pavements of the damage stage (0 without one) and their points */
+    int32_t npav, reserved;
+    int64_t Pk[PD_STUDY_MAX_PAVEMENTS];
 } header;
 
 pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st, const pd_fleet_damage *d,
                             const pd_fleet_blocks *bl)
 {
-    if (!p || !info || !st || !bl || (p->damage && !d))
+    return pd_partial_finish_n(p, info, st, &d, &bl, 1);
+}
+
+pd_status pd_partial_finish_n(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st,
+                              const pd_fleet_damage *const *d, const pd_fleet_blocks *const *bl, int n)
+{
+    if (!p || !info || !st || !bl || n < 1 || (p->damage && !d))
         return pd_error(p ? p->ctx : NULL, PD_ERR_INVALID, "pd_partial_finish: NULL argument");
+    if (p->damage && n != p->npav)
+        return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_finish: %d pavements, the partial has %d", n, p->npav);
+    if (!p->damage && n != 1) return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_finish: blocks of one trace without damage");
+    for (int k = 0; k < n; k++)
+        if (!bl[k] || (p->damage && !d[k])) return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_finish: NULL argument");
     header h;
     memset(&h, 0, sizeof h);
     memcpy(h.magic, MAGIC, 8);
@@ -389,9 +425,11 @@ pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd
     h.realizations = info->realizations;
     h.first = info->first;
     h.next = info->next;
-    h.stats_block = pd_fleet_blocks_size(bl);
+    h.stats_block = pd_fleet_blocks_size(bl[0]);
     h.nst = (int64_t)p->nst;
-    h.P = (int64_t)p->P;
+    h.P = (int64_t)p->P[0];
+    h.npav = p->npav;
+    for (int k = 0; k < p->npav; k++) h.Pk[k] = (int64_t)p->P[k];
     h.damage = p->damage;
     h.save_forces = p->save_forces;
     h.has_rows = info->has_rows;
@@ -409,8 +447,11 @@ pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd
     size_t at = o->n;
     pd_bytes_u64(o, 0); /* state length, filled below */
     int rc = pd_fleet_stats_pack(st, o);
-    if (!rc && p->damage) rc = pd_fleet_damage_pack(d, o);
-    if (!rc) rc = pd_fleet_blocks_pack(bl, o);
+    /* per pavement, in pavement order: its damage accumulators, then its statistics blocks */
+    for (int k = 0; k < n && !rc; k++) {
+        if (p->damage) rc = pd_fleet_damage_pack(d[k], o);
+        if (!rc) rc = pd_fleet_blocks_pack(bl[k], o);
+    }
     if (rc || o->bad) return rc ? rc : PD_ERR_NOMEM;
     uint64_t len = o->n - at - sizeof(uint64_t);
     memcpy(o->p + at, &len, sizeof len);
@@ -433,13 +474,24 @@ pd_status pd_partial_read_info(pd_context *ctx, const unsigned char *data, size_
 {
     if (!data || !info) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_read_info: NULL argument");
     header h;
-    if (len < sizeof h) return pd_error(ctx, PD_ERR_PARSE, "not a pavedyn partial results file (too short)");
-    memcpy(&h, data, sizeof h);
+    /* magic, byte order and version first: they sit at the same place in every version */
+    const size_t lead = offsetof(header, build);
+    if (len < lead) return pd_error(ctx, PD_ERR_PARSE, "not a pavedyn partial results file (too short)");
+    memcpy(&h, data, lead);
     if (memcmp(h.magic, MAGIC, 8) != 0) return pd_error(ctx, PD_ERR_PARSE, "not a pavedyn partial results file");
     if (h.bom != BOM) return pd_error(ctx, PD_ERR_PARSE, "partial results of a machine of another byte order");
     if (h.version != PD_PARTIAL_VERSION)
-        return pd_error(ctx, PD_ERR_PARSE, "partial results format version %u, this build reads %d", h.version,
-                        PD_PARTIAL_VERSION);
+        return pd_error(ctx, PD_ERR_PARSE,
+                        "partial results format version %u (%s pavedyn), this build reads version %d only: rerun the "
+                        "shard or the checkpointed run with this build",
+                        h.version, h.version < PD_PARTIAL_VERSION ? "an older" : "a newer", PD_PARTIAL_VERSION);
+    if (len < sizeof h) return pd_error(ctx, PD_ERR_PARSE, "not a pavedyn partial results file (too short)");
+    memcpy(&h, data, sizeof h);
+    if (h.npav < 0 || h.npav > PD_STUDY_MAX_PAVEMENTS || (h.damage != 0) != (h.npav > 0))
+        return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt header (%d pavements)", (int)h.npav);
+    for (int k = 0; k < h.npav; k++)
+        if (h.Pk[k] < 0 || h.Pk[k] > ((int64_t)1 << 24))
+            return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt header (response points)");
     memset(info, 0, sizeof *info);
     h.build[sizeof h.build - 1] = '\0';
     snprintf(info->build, sizeof info->build, "%s", h.build);
@@ -452,6 +504,7 @@ pd_status pd_partial_read_info(pd_context *ctx, const unsigned char *data, size_
     info->has_rows = h.has_rows;
     info->save_forces = h.save_forces;
     info->damage = h.damage;
+    info->npavements = h.npav;
     info->ranks = h.ranks;
     info->vehicle_steps = h.steps;
     info->kernel_seconds = h.kernel_s;
@@ -519,36 +572,45 @@ pd_status pd_partial_check(pd_context *ctx, const pd_study *s, const pd_partial_
     return PD_OK;
 }
 
-/* Decode one batch of rows and append it to r. */
-static int append_batch(pd_context *ctx, pd_reader *rd, const header *h, size_t n, pd_results *r)
+/* Decode one batch of rows and append it to r: the realizations' rows, then each pavement's damage
+ * rows (pavement k into its HDF5 rows, pd_results_damage_append_rows_of). */
+static int append_batch(pd_context *ctx, pd_reader *rd, const header *h, size_t n, pd_fleet_damage *const *d,
+                        pd_results *r)
 {
-    size_t nst = (size_t)h->nst, P = (size_t)h->P, R = PD_DAMAGE_REGIONS;
+    size_t nst = (size_t)h->nst, R = PD_DAMAGE_REGIONS;
+    const int np = h->npav;
     pd_realization_result *res = pd_calloc(ctx, n, sizeof *res);
     pd_realization *par = pd_calloc(ctx, n, sizeof *par);
     double *agg = pd_calloc(ctx, n * (nst ? nst : 1), sizeof *agg);
-    double *dm = h->damage ? pd_calloc(ctx, n * (4 + 2 * P + 2 * R), sizeof *dm) : NULL;
-    long *crit = h->damage ? pd_calloc(ctx, n, sizeof *crit) : NULL;
+    double *dm[PD_STUDY_MAX_PAVEMENTS] = { NULL };
+    long *crit[PD_STUDY_MAX_PAVEMENTS] = { NULL };
     double **forces = h->save_forces ? pd_calloc(ctx, n, sizeof *forces) : NULL;
-    int rc = res && par && agg && (!h->damage || (dm && crit)) && (!h->save_forces || forces) ? PD_OK : PD_ERR_NOMEM;
+    int rc = res && par && agg && (!h->save_forces || forces) ? PD_OK : PD_ERR_NOMEM;
+    for (int q = 0; q < np && !rc; q++) {
+        size_t P = (size_t)h->Pk[q];
+        dm[q] = pd_calloc(ctx, n * (4 + 2 * P + 2 * R), sizeof *dm[q]);
+        crit[q] = pd_calloc(ctx, n, sizeof *crit[q]);
+        if (!dm[q] || !crit[q]) rc = PD_ERR_NOMEM;
+    }
     for (size_t k = 0; k < n && !rc && !rd->bad; k++) {
-        pd_realization_result *q = &res[k];
+        pd_realization_result *x = &res[k];
         int32_t hh[4];
         pd_reader_get(rd, hh, sizeof hh);
-        q->index = (uint32_t)hh[0];
-        q->vehicle = hh[1];
-        q->naxles = hh[2];
-        q->diverged = hh[3];
-        q->diverged_step = (long)pd_reader_i64(rd);
-        pd_reader_get(rd, q->dlc, sizeof q->dlc);
-        pd_reader_get(rd, q->peak_n, sizeof q->peak_n);
-        pd_reader_get(rd, q->mean_n, sizeof q->mean_n);
-        pd_reader_get(rd, q->static_n, sizeof q->static_n);
-        par[k].index = q->index;
-        par[k].vehicle = q->vehicle;
+        x->index = (uint32_t)hh[0];
+        x->vehicle = hh[1];
+        x->naxles = hh[2];
+        x->diverged = hh[3];
+        x->diverged_step = (long)pd_reader_i64(rd);
+        pd_reader_get(rd, x->dlc, sizeof x->dlc);
+        pd_reader_get(rd, x->peak_n, sizeof x->peak_n);
+        pd_reader_get(rd, x->mean_n, sizeof x->mean_n);
+        pd_reader_get(rd, x->static_n, sizeof x->static_n);
+        par[k].index = x->index;
+        par[k].vehicle = x->vehicle;
         pd_reader_get(rd, par[k].value, sizeof par[k].value);
         par[k].njoints = (size_t)pd_reader_u64(rd);
         pd_reader_get(rd, agg + k * nst, nst * sizeof(double));
-        q->aggregate = agg + k * nst;
+        x->aggregate = agg + k * nst;
         if (h->save_forces) {
             size_t nf = (size_t)pd_reader_u64(rd);
             if (rd->bad || nf > (rd->n - rd->off) / sizeof(double)) {
@@ -563,13 +625,14 @@ static int append_batch(pd_context *ctx, pd_reader *rd, const header *h, size_t 
                 }
                 pd_reader_get(rd, forces[k], nf * sizeof(double));
             }
-            q->forces_n = forces[k];
+            x->forces_n = forces[k];
         }
-        if (h->damage) {
-            double *row = dm + k * 4;
+        for (int q = 0; q < np; q++) {
+            size_t P = (size_t)h->Pk[q];
+            double *row = dm[q] + k * 4;
             for (int i = 0; i < 4; i++) row[i] = pd_reader_f64(rd);
-            crit[k] = (long)pd_reader_i64(rd);
-            double *base = dm + n * 4;
+            crit[q][k] = (long)pd_reader_i64(rd);
+            double *base = dm[q] + n * 4;
             pd_reader_get(rd, base + k * P, P * sizeof(double));
             pd_reader_get(rd, base + n * P + k * P, P * sizeof(double));
             pd_reader_get(rd, base + 2 * n * P + k * R, R * sizeof(double));
@@ -578,51 +641,67 @@ static int append_batch(pd_context *ctx, pd_reader *rd, const header *h, size_t 
     }
     if (!rc && rd->bad) rc = pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
     if (!rc) rc = pd_results_append(r, res, par, n);
-    if (!rc && h->damage) {
+    double *sc = !rc && np ? pd_malloc(ctx, n * 4 * sizeof *sc) : NULL;
+    if (!rc && np && !sc) rc = PD_ERR_NOMEM;
+    for (int q = 0; q < np && !rc; q++) {
         /* scalars are interleaved per row above: gather them into the row arrays */
-        double *sc = pd_malloc(ctx, n * 4 * sizeof *sc);
-        if (!sc) rc = PD_ERR_NOMEM;
-        for (size_t k = 0; !rc && k < n; k++)
-            for (int i = 0; i < 4; i++) sc[(size_t)i * n + k] = dm[k * 4 + (size_t)i];
-        if (!rc) {
-            double *base = dm + n * 4;
-            pd_fleet_damage_rows w;
-            memset(&w, 0, sizeof w);
-            w.n = n;
-            w.n_points = P;
-            w.damage_per_pass = sc;
-            w.damage_per_pass_static = sc + n;
-            w.damage_total = sc + 2 * n;
-            w.peak_stress_pa = sc + 3 * n;
-            w.critical_point = crit;
-            w.point = base;
-            w.point_static = base + n * P;
-            w.region = base + 2 * n * P;
-            w.region_static = base + 2 * n * P + n * R;
-            rc = pd_results_damage_append_rows(r, &w);
-        }
-        pd_free(ctx, sc);
+        size_t P = (size_t)h->Pk[q];
+        for (size_t k = 0; k < n; k++)
+            for (int i = 0; i < 4; i++) sc[(size_t)i * n + k] = dm[q][k * 4 + (size_t)i];
+        double *base = dm[q] + n * 4;
+        pd_fleet_damage_rows w;
+        memset(&w, 0, sizeof w);
+        w.n = n;
+        w.n_points = P;
+        w.damage_per_pass = sc;
+        w.damage_per_pass_static = sc + n;
+        w.damage_total = sc + 2 * n;
+        w.peak_stress_pa = sc + 3 * n;
+        w.critical_point = crit[q];
+        w.point = base;
+        w.point_static = base + n * P;
+        w.region = base + 2 * n * P;
+        w.region_static = base + 2 * n * P + n * R;
+        /* pavement q's view names its rows (the first's: /realizations/damage_*) */
+        const pd_study *v = d && d[q] ? pd_fleet_damage_study(d[q]) : NULL;
+        rc = pd_results_damage_append_rows_of(r, v && v->pavement_index > 0 ? v->pavement_name[0] : NULL, &w);
     }
+    pd_free(ctx, sc);
     if (forces)
         for (size_t k = 0; k < n; k++) pd_free(ctx, forces[k]);
     pd_free(ctx, forces);
     pd_free(ctx, res);
     pd_free(ctx, par);
     pd_free(ctx, agg);
-    pd_free(ctx, dm);
-    pd_free(ctx, crit);
+    for (int q = 0; q < np; q++) {
+        pd_free(ctx, dm[q]);
+        pd_free(ctx, crit[q]);
+    }
     return rc;
 }
 
 pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st, pd_fleet_damage *d,
                            pd_fleet_blocks *bl, pd_results *r)
 {
+    return pd_partial_merge_n(ctx, data, len, st, &d, &bl, 1, r);
+}
+
+pd_status pd_partial_merge_n(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st,
+                             pd_fleet_damage *const *d, pd_fleet_blocks *const *bl, int n, pd_results *r)
+{
     pd_partial_info info;
     int rc = pd_partial_read_info(ctx, data, len, &info);
     if (rc) return rc;
     header h;
     memcpy(&h, data, sizeof h);
-    if (h.damage && !d) return pd_error(ctx, PD_ERR_INVALID, "partial results with damage, but no damage stage here");
+    if (h.damage && (!d || !d[0])) return pd_error(ctx, PD_ERR_INVALID, "partial results with damage, but no damage stage here");
+    /* the pavements of the writer and of this run: the study hash covers them, so a mismatch is a
+     * caller's error (a study with several pavements merged through pd_partial_merge) */
+    if ((h.damage ? h.npav : 1) != n)
+        return pd_error(ctx, PD_ERR_INVALID, "partial results of %d pavement(s), merged into %d", h.damage ? (int)h.npav : 0,
+                        h.damage ? n : 0);
+    for (int k = 0; k < n; k++)
+        if (!bl[k] || (h.damage && !d[k])) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_merge: NULL argument");
     pd_reader rd = { data, len, sizeof h, 0 };
     uint64_t rows_len = pd_reader_u64(&rd);
     if (rd.bad || rows_len > len - rd.off) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
@@ -630,11 +709,11 @@ pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t le
     if (r && !h.has_rows) return pd_error(ctx, PD_ERR_INVALID, "partial results without rows");
     if (r) {
         for (;;) {
-            uint64_t n = pd_reader_u64(&rd);
+            uint64_t nb = pd_reader_u64(&rd);
             if (rd.bad) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
-            if (n == 0) break;
-            if (n > ((uint64_t)1 << 24)) return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt row batch");
-            rc = append_batch(ctx, &rd, &h, (size_t)n, r);
+            if (nb == 0) break;
+            if (nb > ((uint64_t)1 << 24)) return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt row batch");
+            rc = append_batch(ctx, &rd, &h, (size_t)nb, h.damage ? d : NULL, r);
             if (rc) return rc;
         }
     }
@@ -642,8 +721,11 @@ pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t le
     uint64_t state_len = pd_reader_u64(&rd);
     if (rd.bad || state_len > len - rd.off) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated state");
     rc = pd_fleet_stats_merge_packed(st, &rd);
-    if (!rc && h.damage) rc = pd_fleet_damage_merge_packed(d, &rd);
-    if (!rc) rc = pd_fleet_blocks_merge_packed(bl, &rd);
+    /* per pavement, in pavement order (pd_partial_finish_n) */
+    for (int k = 0; k < n && !rc; k++) {
+        if (h.damage) rc = pd_fleet_damage_merge_packed(d[k], &rd);
+        if (!rc) rc = pd_fleet_blocks_merge_packed(bl[k], &rd);
+    }
     return rc;
 }
 

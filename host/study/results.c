@@ -47,10 +47,12 @@ enum { F_H5, F_SUMMARY, F_AGGREGATE, F_DLC, F_GP_AGG, F_GP_DLC, F_EXTRA0 };
 /* extra slots: the 2 PNG figures (pd_results_figure_add), _summary.json (CLI) + the damage
  * stage's 6 CSV files, 4 scripts and 4 PNG figures (results_damage.c) = 17, + the convergence
  * trace's _convergence.csv, .gp and .png (results_stats.c) = 20; one spare */
-/* 21 for one pavement's outputs, 6 CSV files more for each other pavement of a study with several */
-#define R_MAXFILES (F_EXTRA0 + 21 + 6 * (PD_STUDY_MAX_PAVEMENTS - 1))
-/* figure jobs: aggregate, DLC, the damage stage's 4, the convergence trace; one spare */
-#define R_MAXFIG 8
+/* 21 for one pavement's outputs, 14 more (6 CSV files, 4 scripts, 4 PNG figures) for each other
+ * pavement of a study with several */
+#define R_MAXFILES (F_EXTRA0 + 21 + 14 * (PD_STUDY_MAX_PAVEMENTS - 1))
+/* figure jobs: aggregate, DLC, the damage stage's 4, the convergence trace; one spare; 4 more for
+ * each other pavement */
+#define R_MAXFIG (8 + 4 * (PD_STUDY_MAX_PAVEMENTS - 1))
 
 /* One staged figure: its script (closed), its PNG temporary (written by the application),
  * the data temporaries the script reads, the gnuplot command line. */

@@ -138,6 +138,31 @@ static int group_close(pd_results *r, hid_t g, const char *name)
     return ck(r, H5Gclose(g) < 0, "group", name, "close");
 }
 
+/* The parent of a pavement's damage outputs: the file itself for the first pavement (pavement NULL:
+ * /damage, /realizations/damage_*), /pavements/NAME for another of a study with several. pv_close
+ * closes what pv_open opened; pv_open returns -1 on failure (recorded). */
+typedef struct {
+    hid_t all, one;
+} pv_parent;
+static hid_t pv_open(pd_results *r, hid_t file, const char *pavement, pv_parent *pv)
+{
+    pv->all = pv->one = -1;
+    if (!pavement) return file;
+    pv->all = group_open_or_create(r, file, "pavements");
+    if (pv->all < 0) return -1;
+    pv->one = group_open_or_create(r, pv->all, pavement);
+    return pv->one;
+}
+static int pv_close(pd_results *r, pv_parent *pv, const char *pavement)
+{
+    int bad = 0;
+    if (pv->one >= 0) bad |= group_close(r, pv->one, pavement);
+    if (pv->all >= 0) bad |= group_close(r, pv->all, "pavements");
+    return bad;
+}
+/* The name of the pavement of view s (pd_study_for_pavement) for pv_open: NULL for the first. */
+static const char *pv_name(const pd_study *s) { return s && s->pavement_index > 0 ? s->pavement_name[0] : NULL; }
+
 /* Append n rows of width w (w = 0: scalars) to the extendible dataset `name` of group g,
  * creating it (chunks of `chunk` rows, deflate 1) when absent. */
 static int rows_append(pd_results *r, hid_t g, const char *name, hid_t type, hsize_t w, hsize_t n, hsize_t chunk,
@@ -195,10 +220,15 @@ pd_status pd_results_damage_append(pd_results *r, const pd_fleet_damage *d)
     if (!r || !d) return pd_error(ctx, PD_ERR_INVALID, "pd_results_damage_append: no open results file");
     pd_fleet_damage_rows w;
     pd_fleet_damage_last_rows(d, &w);
-    return pd_results_damage_append_rows(r, &w);
+    return pd_results_damage_append_rows_of(r, pv_name(pd_fleet_damage_study(d)), &w);
 }
 
 pd_status pd_results_damage_append_rows(pd_results *r, const pd_fleet_damage_rows *wp)
+{
+    return pd_results_damage_append_rows_of(r, NULL, wp);
+}
+
+pd_status pd_results_damage_append_rows_of(pd_results *r, const char *pavement, const pd_fleet_damage_rows *wp)
 {
     pd_context *ctx = r ? pd_results_context(r) : NULL;
     hid_t file = r ? (hid_t)pd_results_h5file(r) : -1;
@@ -213,7 +243,9 @@ pd_status pd_results_damage_append_rows(pd_results *r, const pd_fleet_damage_row
     int64_t *crit = pd_malloc(ctx, w.n * sizeof *crit);
     if (!crit) return PD_ERR_NOMEM;
     for (size_t k = 0; k < w.n; k++) crit[k] = w.critical_point[k];
-    hid_t g = group_open_or_create(r, file, "realizations");
+    pv_parent pv;
+    hid_t parent = pv_open(r, file, pavement, &pv);
+    hid_t g = parent < 0 ? -1 : group_open_or_create(r, parent, "realizations");
     int bad = g < 0;
     const char *u_pass = "1 (Miner damage per pass)", *u_reg = "1 (sum over the region's points, per pass)";
     if (!bad) {
@@ -228,6 +260,7 @@ pd_status pd_results_damage_append_rows(pd_results *r, const pd_fleet_damage_row
         bad |= rows_append(r, g, "damage_region_static", H5T_NATIVE_DOUBLE, NREG, n, 1024, w.region_static, u_reg);
         bad |= group_close(r, g, "realizations");
     }
+    bad |= pv_close(r, &pv, pavement);
     pd_free(ctx, crit);
     /* harden-io's pattern: the failure is recorded in r (its close then frees the temporary's
      * blocks before H5Fclose) and reported with the results file's name */
@@ -285,10 +318,14 @@ pd_status pd_results_damage_summary(pd_results *r, const pd_fleet_damage *d)
         pd_free(ctx, ibuf);
         return PD_ERR_NOMEM;
     }
-    hid_t g = group_open_or_create(r, file, "damage");
+    pv_parent pv;
+    const char *pav = pv_name(s);
+    hid_t parent = pv_open(r, file, pav, &pv);
+    hid_t g = parent < 0 ? -1 : group_open_or_create(r, parent, "damage");
     int bad = g < 0;
     if (!bad) {
         const pd_study_damage *sd = &s->damage;
+        if (pav) bad |= a_str(r, g, "pavement", pav);
         bad |= a_str(r, g, "pavement_file", sd->pavement_path);
         bad |= a_str(r, g, "fatigue_model", info.fatigue->name);
         bad |= a_str(r, g, "fatigue_citation", info.fatigue->citation);
@@ -340,9 +377,11 @@ pd_status pd_results_damage_summary(pd_results *r, const pd_fleet_damage *d)
         if (gv >= 0) bad |= group_close(r, gv, "vehicles");
         bad |= group_close(r, g, "damage");
     }
+    bad |= pv_close(r, &pv, pav);
     pd_free(ctx, buf);
     pd_free(ctx, ibuf);
-    if (bad) return pd_results_h5fail(r, "writing the damage summary (/damage)"); /* the failing call: recorded by ck */
+    if (bad) return pd_results_h5fail(r, pav ? "writing a pavement's damage summary (/pavements/NAME/damage)"
+                                             : "writing the damage summary (/damage)"); /* the failing call: recorded by ck */
     return PD_OK;
 }
 
@@ -592,7 +631,12 @@ pd_status pd_results_damage_figures(pd_results *r, const pd_fleet_damage *d, cha
     const pd_study *s = pd_fleet_damage_study(d);
     const char *stem = pd_results_stem(r);
     if (note && len) note[0] = '\0';
-    if (!pd_results_finished(r) || !pd_results_staged(r, "_damage_map.csv"))
+    /* pavement k > 0 of a study with several: <stem>_<pavement>_damage_*.png from its own CSV files */
+    char pfx[PD_STUDY_NAME_MAX + 2] = "";
+    if (pv_name(s)) snprintf(pfx, sizeof pfx, "_%s", pv_name(s));
+    char map_suf[96];
+    snprintf(map_suf, sizeof map_suf, "%s_damage_map.csv", pfx);
+    if (!pd_results_finished(r) || !pd_results_staged(r, map_suf))
         return pd_error(ctx, PD_ERR_INVALID, "pd_results_damage_figures: call pd_results_finish and pd_results_damage_csv first");
     pd_damage_info info;
     int rc = pd_damage_plan_info(pd_fleet_damage_plan(d), &info);
@@ -604,20 +648,25 @@ pd_status pd_results_damage_figures(pd_results *r, const pd_fleet_damage *d, cha
      * to the output folder (the defaults of pd_data / pd_cycles / pd_output, which the run sets to
      * the temporaries), titles with names */
     char q_csv[NFIG][700], q_png[NFIG][700], q_name[PD_STUDY_MAX_VEHICLES + 1][200], q_study[300], q_cyc[700];
-    char csv_suf[NFIG][64], gp_suf[NFIG][64], png_suf[NFIG][64];
-    int bad = pd_gnuplot_quote(s->name, q_study, sizeof q_study);
+    char csv_suf[NFIG][96], gp_suf[NFIG][96], png_suf[NFIG][96], cyc_suf[96];
+    char title[200];
+    /* the titles name the pavement of a study with several (the first's stay as they were) */
+    if (pfx[0]) snprintf(title, sizeof title, "%s, pavement %s", s->name, pv_name(s));
+    else snprintf(title, sizeof title, "%s", s->name);
+    snprintf(cyc_suf, sizeof cyc_suf, "%s_stress_cycles.csv", pfx);
+    int bad = pd_gnuplot_quote(title, q_study, sizeof q_study);
     for (int v = 0; v <= nv; v++)
         bad |= pd_gnuplot_quote(v < nv ? s->vehicle[v].name : "fleet", q_name[v], sizeof q_name[v]);
     {
         char cyc[600];
-        snprintf(cyc, sizeof cyc, "%s_stress_cycles.csv", stem);
+        snprintf(cyc, sizeof cyc, "%s%s", stem, cyc_suf);
         bad |= pd_gnuplot_quote(cyc, q_cyc, sizeof q_cyc);
     }
     for (int f = 0; f < NFIG; f++) {
         char csv[600], png[600];
-        snprintf(csv_suf[f], sizeof csv_suf[f], "_%s.csv", NAMES[f]);
-        snprintf(gp_suf[f], sizeof gp_suf[f], "_%s.gp", NAMES[f]);
-        snprintf(png_suf[f], sizeof png_suf[f], "_%s.png", NAMES[f]);
+        snprintf(csv_suf[f], sizeof csv_suf[f], "%s_%s.csv", pfx, NAMES[f]);
+        snprintf(gp_suf[f], sizeof gp_suf[f], "%s_%s.gp", pfx, NAMES[f]);
+        snprintf(png_suf[f], sizeof png_suf[f], "%s_%s.png", pfx, NAMES[f]);
         snprintf(csv, sizeof csv, "%s%s", stem, csv_suf[f]);
         snprintf(png, sizeof png, "%s%s", stem, png_suf[f]);
         bad |= pd_gnuplot_quote(csv, q_csv[f], sizeof q_csv[f]);
@@ -757,7 +806,7 @@ pd_status pd_results_damage_figures(pd_results *r, const pd_fleet_damage *d, cha
         /* the figure job: gnuplot in the output folder on the staged temporaries, run by the
          * application (pd_results_figure_get) */
         static const char *const VARS[2] = { "pd_data", "pd_cycles" };
-        pd_outfile *data[2] = { pd_results_staged(r, csv_suf[f]), pd_results_staged(r, "_stress_cycles.csv") };
+        pd_outfile *data[2] = { pd_results_staged(r, csv_suf[f]), pd_results_staged(r, cyc_suf) };
         if (!data[0] || !data[1])
             return pd_error(ctx, PD_ERR_INVALID, "pd_results_damage_figures: %s%s not staged", stem, csv_suf[f]);
         rc = pd_results_figure_add(r, of, png_suf[f], f == 3 ? 2 : 1, VARS, data, note, len);

@@ -460,7 +460,9 @@ void pd_fleet_damage_cost_of(const pd_fleet_damage *d, pd_fleet_damage_cost *out
  * damage, blocks) and, optionally, the per-realization rows of STEM.h5 — as one versioned byte
  * format, used for the MPI reduction, `--shard` files and checkpoints alike. Merging the partials
  * of consecutive ranges in increasing order gives bitwise the state of one run over their union. */
-#define PD_PARTIAL_VERSION 2 /* 2: a file may hold several partials back to back (segments) */
+/* 2: a file may hold several partials back to back (segments); 3: the damage rows, accumulators and
+ * statistics blocks of every pavement of a study with several ([pavement.NAME]) */
+#define PD_PARTIAL_VERSION 3
 typedef struct pd_partial_info {
     uint64_t study_hash;    /* pd_study_hash */
     char build[64];         /* pd_build_id of the writer */
@@ -468,6 +470,7 @@ typedef struct pd_partial_info {
     uint64_t first, next;   /* realization range [first, next) */
     long stats_block;
     int has_rows, save_forces, damage;
+    int npavements;         /* pavements whose damage the partial holds (0 without a damage stage) */
     int ranks;              /* MPI ranks of the writer */
     double vehicle_steps, kernel_seconds, flops, seconds; /* counters of the range */
 } pd_partial_info;
@@ -479,8 +482,13 @@ const char *pd_build_id(void);
 typedef struct pd_partial pd_partial;
 /* n_points: the damage plan's response points (0 without [pavement]). */
 pd_status pd_partial_create(pd_context *ctx, const pd_study *s, int save_forces, size_t n_points, pd_partial **out);
+/* The same for the npav pavements of a study with several (npav = s->npavements; n_points[k]:
+ * pavement k's points; pd_partial_create is npav = 1). */
+pd_status pd_partial_create_n(pd_context *ctx, const pd_study *s, int save_forces, int npav, const size_t *n_points,
+                              pd_partial **out);
 void pd_partial_destroy(pd_partial *p);
-/* Keep one batch's rows (dr: its damage rows, NULL without [pavement]). */
+/* Keep one batch's rows (dr: its damage rows, NULL without [pavement]; with npav pavements
+ * (pd_partial_create_n) an array of npav: dr[k] the rows of pavement k). */
 pd_status pd_partial_add_rows(pd_partial *p, const pd_realization_result *res, const pd_realization *par, size_t n,
                               const pd_fleet_damage_rows *dr);
 void pd_partial_clear_rows(pd_partial *p);
@@ -490,6 +498,9 @@ pd_status pd_partial_add_rows_from(pd_partial *p, const unsigned char *data, siz
  * blocks must be closed); the bytes: pd_partial_bytes, valid until the next finish or destroy. */
 pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st, const pd_fleet_damage *d,
                             const pd_fleet_blocks *b);
+/* The same with every pavement: d[k], b[k] of pavement k, k < n (n = npav; 1 without [pavement]). */
+pd_status pd_partial_finish_n(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st,
+                              const pd_fleet_damage *const *d, const pd_fleet_blocks *const *b, int n);
 const unsigned char *pd_partial_bytes(const pd_partial *p, size_t *len);
 /* The header of encoded bytes (PD_ERR_PARSE: not a partial, another byte order or version). */
 pd_status pd_partial_read_info(pd_context *ctx, const unsigned char *data, size_t len, pd_partial_info *info);
@@ -505,6 +516,10 @@ pd_status pd_partial_check(pd_context *ctx, const pd_study *s, const pd_partial_
 struct pd_results;
 pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st, pd_fleet_damage *d,
                            pd_fleet_blocks *b, struct pd_results *r);
+/* The same with every pavement (d[k], b[k]: pavement k's, k < n; PD_ERR_INVALID when the partial
+ * holds another number of pavements); pavement k > 0's rows go to /pavements/NAME/realizations. */
+pd_status pd_partial_merge_n(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st,
+                             pd_fleet_damage *const *d, pd_fleet_blocks *const *b, int n, struct pd_results *r);
 
 /* Partial results files (`--shard`, `--checkpoint`): HDF5 with the bytes in /partial (uint8) and the
  * root attributes format, format_version, build, study_hash (hex), seed, first, next,
@@ -567,6 +582,11 @@ pd_status pd_results_stage(pd_results *r, const char *suffix, FILE **fp);
 pd_status pd_results_damage_append(pd_results *r, const pd_fleet_damage *d);
 /* The same from rows held elsewhere (an MPI rank's, a shard's: pd_partial_merge). */
 pd_status pd_results_damage_append_rows(pd_results *r, const pd_fleet_damage_rows *rows);
+/* The same for pavement `pavement` of a study with several (its name; NULL: the first pavement's
+ * /realizations/damage_*, else /pavements/NAME/realizations/damage_*). pd_results_damage_append and
+ * pd_results_damage_summary of a pavement's view (pd_study_for_pavement, k > 0) write that
+ * pavement's /pavements/NAME/realizations and /pavements/NAME/damage. */
+pd_status pd_results_damage_append_rows_of(pd_results *r, const char *pavement, const pd_fleet_damage_rows *rows);
 pd_status pd_results_damage_summary(pd_results *r, const pd_fleet_damage *d);
 /* After finish: stages <stem>_damage.csv (one row per vehicle type and the fleet),
  * <stem>_damage_map.csv (mean damage per response point), <stem>_damage_regions.csv,
