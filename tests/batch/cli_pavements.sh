@@ -4,7 +4,8 @@
 # is the same file as the first gives identical damage; a thicker slab (same temperature difference)
 # less damage; a [damage.NAME]
 # without the daytime gradient less damage (sanity); the stop rule runs over every pavement;
-# input errors file:line, exit 2; the modes without several-pavement partials refuse (exit 2).
+# input errors file:line, exit 2; HDF5 groups and figures per pavement; --shard runs (the
+# distributed modes bitwise: tests/dist/shards.sh, checkpoint.sh, mpi_runs.sh).
 # Environment: PAVEDYN (binary), PD_ROOT (source tree).
 . "$PD_ROOT/tests/testutil/cli_test.sh"
 
@@ -172,8 +173,50 @@ mk badname.ini <<INI
 file = pav.ini
 INI
 expect badname.ini 19 "not an identifier"
-out=$("$PAVEDYN" run "$tmp/four.ini" --shard 1/2 --out-dir "$tmp/o6" 2>&1); rc=$?
-[ $rc -eq 2 ] && echo "$out" | grep -q "several pavements" && ok "--shard with several pavements: exit 2 (not yet supported)" \
-  || bad "--shard: rc=$rc $out"
+# HDF5 per pavement: the first's /damage and /realizations/damage_* unchanged, the others'
+# /pavements/NAME/damage and /pavements/NAME/realizations/damage_*; the copy's equal the first's
+if [ $r4 -eq 0 ] && command -v h5diff >/dev/null; then
+  okh=1
+  for p in copy thick night; do
+    for o in damage/fleet damage/points realizations/damage_per_pass realizations/damage_point; do
+      h5ls "$tmp/o4/small.h5/pavements/$p/$o" >/dev/null 2>&1 || okh=0
+    done
+  done
+  h5ls "$tmp/o1/small.h5/pavements" >/dev/null 2>&1 && okh=0
+  [ $okh -eq 1 ] && ok "HDF5 per pavement: /pavements/{copy,thick,night}/damage and /realizations (none with one pavement)" \
+    || bad "HDF5 per pavement: $(h5ls -r "$tmp/o4/small.h5" | grep pavements | head -3)"
+  d=$(h5diff "$tmp/o4/small.h5" "$tmp/o4/small.h5" /damage /pavements/copy/damage 2>&1; \
+      h5diff "$tmp/o4/small.h5" "$tmp/o4/small.h5" /realizations/damage_point /pavements/copy/realizations/damage_point 2>&1; \
+      h5diff "$tmp/o1/small.h5" "$tmp/o4/small.h5" /damage /damage 2>&1)
+  echo "$d" | grep -v -e 'differences found' -e 'pavement_file of' | grep -q . && bad "copy's HDF5 damage differs: $(echo "$d" | head -3)" \
+    || ok "/pavements/copy/damage and its rows = /damage and /realizations/damage_point; /damage = the one-pavement run's"
+  h5diff -q "$tmp/o4/small.h5" "$tmp/o4/small.h5" /realizations/damage_per_pass /pavements/thick/realizations/damage_per_pass >/dev/null 2>&1 \
+    && bad "thick rows equal the first's" || ok "/pavements/thick/realizations/damage_per_pass differs from the first's"
+fi
+# figures per pavement (gnuplot): STEM_NAME_damage_*.png from STEM_NAME_damage_*.csv
+if command -v gnuplot >/dev/null; then
+  mk two.ini <<INI
+[pavement]
+file = pav.ini
+[damage]
+wander_offsets = 5
+[pavement.thick]
+file = thick.ini
+INI
+  "$PAVEDYN" run "$tmp/two.ini" --out-dir "$tmp/o8" --quiet >/dev/null 2>"$tmp/e8" || bad "two pavements with figures: $(tail -2 "$tmp/e8")"
+  okf=1
+  for f in damage_map damage_regions damage_ecdf stress_history; do
+    [ -s "$tmp/o8/small_$f.png" ] && [ -s "$tmp/o8/small_thick_$f.png" ] || okf=0
+    grep -q "small_thick_$f.csv" "$tmp/o8/small_thick_$f.gp" || okf=0
+    grep -q "pavement thick" "$tmp/o8/small_thick_$f.gp" || okf=0
+    grep -q "thick" "$tmp/o8/small_$f.gp" && okf=0
+  done
+  grep -q "small_thick_stress_cycles.csv" "$tmp/o8/small_thick_stress_history.gp" || okf=0
+  [ $okf -eq 1 ] && ok "figures per pavement: small_thick_{damage_map,damage_regions,damage_ecdf,stress_history}.png from its own CSV" \
+    || bad "figures per pavement: $(ls "$tmp/o8" | grep -c png) PNG"
+fi
+# the distributed modes run several pavements (partial format 3; bitwise: tests/dist/*.sh)
+out=$("$PAVEDYN" run "$tmp/four.ini" --shard 1/2 --no-figures --out-dir "$tmp/o6" 2>&1); rc=$?
+[ $rc -eq 0 ] && [ -s "$tmp/o6/small_shard_1_of_2.h5" ] && ok "--shard with four pavements runs" || bad "--shard: rc=$rc $out"
 
 pd_done

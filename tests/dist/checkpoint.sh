@@ -67,4 +67,34 @@ PY
 refuse "a checkpoint of another build" "written by pavedyn build" --resume "$tmp/ckb.h5"
 out=$(run --checkpoint-every 0 --checkpoint "$tmp/c.h5" 2>&1); rc=$?
 [ $rc -eq 2 ] && ok "--checkpoint-every 0: exit 2" || bad "--checkpoint-every 0: rc=$rc"
+# several pavements (issue 11): the checkpoint holds every pavement's damage rows, accumulators and
+# blocks (format version 3); SIGKILL mid-way and resume = the uninterrupted run, the second
+# pavement's outputs included (/pavements/thick, small_thick_*.csv)
+pd_two_pavements "$tmp/two.ini" 160
+trun() { "$PAVEDYN" run "$tmp/two.ini" --backend simd --batch 10 --quiet --no-figures "$@"; }
+trun --json --out-dir "$tmp/tfull" > "$tmp/tfull.json" 2>"$tmp/err" || bad "two pavements, uninterrupted: $(cat "$tmp/err")"
+"$PAVEDYN" run "$tmp/two.ini" --backend simd --batch 10 --quiet --no-figures --checkpoint "$tmp/tck.h5" --checkpoint-every 0.2 \
+  --out-dir "$tmp/tout" > /dev/null 2>&1 &
+pid=$!
+for i in $(seq 1 600); do [ -s "$tmp/tck.h5" ] && break; sleep 0.1; done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+tn=$(h5dump -a /next "$tmp/tck.h5" 2>/dev/null | sed -n 's/.*(0): \([0-9]*\).*/\1/p')
+[ -n "$tn" ] && [ "$tn" -gt 0 ] && [ "$tn" -lt 160 ] && [ ! -e "$tmp/tout/small.h5" ] \
+  && ok "two pavements: killed mid-way (SIGKILL) with a checkpoint at realization $tn" || bad "two pavements checkpoint: next=$tn"
+trun --json --resume "$tmp/tck.h5" --out-dir "$tmp/tout" > "$tmp/tres.json" 2>"$tmp/err" || bad "two pavements, resume: $(cat "$tmp/err")"
+[ -s "$tmp/tout/small_thick_damage.csv" ] && h5ls "$tmp/tout/small.h5/pavements/thick/realizations/damage_per_pass" 2>/dev/null | grep -q '{160/Inf}' \
+  && ok "two pavements, resumed: /pavements/thick/realizations (160 rows), small_thick_damage.csv" || bad "two pavements resumed outputs"
+pd_same_outputs "$tmp/tfull" "$tmp/tout" small "$tmp/tfull.json" "$tmp/tres.json" "two pavements: resumed after SIGKILL = the uninterrupted run (CSV, JSON, HDF5)"
+# a checkpoint of the previous format (version 2: the first pavement only) is refused with the reason
+python3 - "$tmp/tck.h5" "$tmp/tck2.h5" <<'PY'
+import struct, sys
+d = bytearray(open(sys.argv[1], "rb").read())
+i = d.find(b"PDPARTL1")
+assert i >= 0 and struct.unpack_from("=I", d, i + 12)[0] == 3
+struct.pack_into("=I", d, i + 12, 2)
+open(sys.argv[2], "wb").write(d)
+PY
+out=$(trun --resume "$tmp/tck2.h5" --out-dir "$tmp/tx" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "format version 2 (an older pavedyn), this build reads version 3" && [ ! -e "$tmp/tx" ] \
+  && ok "resume refuses a checkpoint of partial format version 2 (exit 2, nothing written)" || bad "v2 checkpoint: rc=$rc $out"
 pd_done

@@ -64,4 +64,25 @@ done
 $MPIRUN -n 3 "$PAVEDYN" run "$tmp/dmg.ini" --backend simd --json --quiet --no-figures --target-rse 0.2 --stop-round 2 \
   --out-dir "$tmp/dr3" > "$tmp/dr3.json" 2>"$tmp/err" || bad "damage stop rule 3 ranks: $(cat "$tmp/err")"
 same "$tmp/dr0" "$tmp/dr3" small "$tmp/dr0.json" "$tmp/dr3.json" "stop rule with the damage stage: 3 ranks = plain ($(grep -o '"stopped_by": "[a-z_]*"' "$tmp/dr0.json"))"
+# several pavements (issue 11): each rank sends every pavement's damage rows, accumulators and
+# blocks (partial format version 3); 2 and 3 ranks = the plain run, the second pavement's outputs
+# included; the stop rule over both pavements (the 16 in one's larger rse stops the run at 80 of
+# 120: tests/dist/stop_rule.sh) gives the plain run's stop under mpirun too
+pd_two_pavements "$tmp/two.ini"
+"$PAVEDYN" run "$tmp/two.ini" --backend simd --json --quiet --no-figures --out-dir "$tmp/tp" > "$tmp/tp.json" 2>"$tmp/err" || bad "two pavements plain: $(cat "$tmp/err")"
+for n in 2 3; do
+  $MPIRUN -n $n "$PAVEDYN" run "$tmp/two.ini" --backend simd --json --quiet --no-figures --out-dir "$tmp/t$n" > "$tmp/t$n.json" 2>"$tmp/err" \
+    || bad "two pavements, $n ranks: $(cat "$tmp/err")"
+  same "$tmp/tp" "$tmp/t$n" small "$tmp/tp.json" "$tmp/t$n.json" "two pavements: mpirun -n $n = plain (both pavements' rows, maps, /pavements/thick)"
+done
+h5ls "$tmp/t3/small.h5/pavements/thick/realizations/damage_per_pass" 2>/dev/null | grep -q '{47/Inf}' && [ -s "$tmp/t3/small_thick_damage.csv" ] \
+  && ok "two pavements, 3 ranks: /pavements/thick/realizations (47 rows), small_thick_damage.csv" || bad "two pavements, 3 ranks: per-pavement outputs"
+pd_two_pavements "$tmp/two120.ini" 120
+"$PAVEDYN" run "$tmp/two120.ini" --backend simd --json --quiet --no-figures --target-rse 0.2 --stop-round 2 \
+  --out-dir "$tmp/tr0" > "$tmp/tr0.json" 2>"$tmp/err" || bad "two pavements stop rule plain: $(cat "$tmp/err")"
+$MPIRUN -n 3 "$PAVEDYN" run "$tmp/two120.ini" --backend simd --json --quiet --no-figures --target-rse 0.2 --stop-round 2 \
+  --out-dir "$tmp/tr3" > "$tmp/tr3.json" 2>"$tmp/err" || bad "two pavements stop rule 3 ranks: $(cat "$tmp/err")"
+grep -q '"realizations_done": 80' "$tmp/tr3.json" && grep -q '"stopped_by": "target_rse"' "$tmp/tr3.json" \
+  && ok "two pavements, 3 ranks with the target: stopped by target_rse at 80" || bad "two pavements 3 ranks stop: $(grep -e realizations_done -e stopped_by "$tmp/tr3.json")"
+same "$tmp/tr0" "$tmp/tr3" small "$tmp/tr0.json" "$tmp/tr3.json" "two pavements, stop rule: 3 ranks = plain"
 pd_done

@@ -89,4 +89,45 @@ R="$tmp/rp/small_shard"
 grep -q '"realizations_done": 90' "$tmp/rm.json" && grep -q '"stopped_by": "target_rse"' "$tmp/rm.json" \
   && ok "merge applies the stop rule: realizations_done 90, stopped_by target_rse" || bad "merge stop: $(grep -e realizations_done -e stopped_by "$tmp/rm.json")"
 pd_same_outputs "$tmp/r1" "$tmp/rm" small "$tmp/r1.json" "$tmp/rm.json" "shards + merge with the target = the single run with it (CSV, JSON, HDF5)" shards
+# several pavements (issue 11): every pavement's damage rows, accumulators and blocks travel in the
+# shard files (format version 3); the merge (parts in any order) = the single run, the per-pavement
+# outputs included (/pavements/thick/damage and /realizations, small_thick_*.csv)
+pd_two_pavements "$tmp/two.ini"
+"$PAVEDYN" run "$tmp/two.ini" --backend simd --json --quiet --no-figures --out-dir "$tmp/t1" > "$tmp/t1.json" 2>"$tmp/err" \
+  || bad "two pavements, single run: $(cat "$tmp/err")"
+for k in 1 2 3; do
+  "$PAVEDYN" run "$tmp/two.ini" --backend simd --quiet --no-figures --shard $k/3 --batch 7 --out-dir "$tmp/tp" >/dev/null 2>"$tmp/err" \
+    || bad "two pavements, shard $k/3: $(cat "$tmp/err")"
+done
+T="$tmp/tp/small_shard"
+"$PAVEDYN" merge "${T}_2_of_3.h5" "${T}_3_of_3.h5" "${T}_1_of_3.h5" --no-figures --out-dir "$tmp/tm" --json --quiet > "$tmp/tm.json" 2>"$tmp/err" \
+  || bad "two pavements, merge: $(cat "$tmp/err")"
+h5ls "$tmp/tm/small.h5/pavements/thick/realizations/damage_per_pass" 2>/dev/null | grep -q '{47/Inf}' && [ -s "$tmp/tm/small_thick_damage.csv" ] \
+  && ok "two pavements, merge: /pavements/thick/realizations (47 rows), small_thick_damage.csv" || bad "two pavements: per-pavement outputs missing"
+pd_same_outputs "$tmp/t1" "$tmp/tm" small "$tmp/t1.json" "$tmp/tm.json" "two pavements: 3 shards merged = the single run (CSV, JSON, HDF5)" shards
+# the stop rule over both pavements with shards (the largest rse: the 16 in pavement's drives it
+# here, stop at 80 of 120, where the first alone stops at 40: tests/dist/stop_rule.sh): merge
+# stops where the single run does
+pd_two_pavements "$tmp/two120.ini" 120
+"$PAVEDYN" run "$tmp/two120.ini" --backend simd --json --quiet --no-figures --target-rse 0.2 --stop-round 2 --out-dir "$tmp/tr1" > "$tmp/tr1.json" 2>"$tmp/err" \
+  || bad "two pavements, single run with the target: $(cat "$tmp/err")"
+for k in 1 2 3; do
+  "$PAVEDYN" run "$tmp/two120.ini" --backend simd --quiet --no-figures --target-rse 0.2 --stop-round 2 --shard $k/3 --out-dir "$tmp/trp" >/dev/null 2>"$tmp/err" \
+    || bad "two pavements, shard $k/3 with the target: $(cat "$tmp/err")"
+done
+"$PAVEDYN" merge "$tmp/trp/small_shard_3_of_3.h5" "$tmp/trp/small_shard_1_of_3.h5" "$tmp/trp/small_shard_2_of_3.h5" --no-figures \
+  --out-dir "$tmp/trm" --json --quiet > "$tmp/trm.json" 2>"$tmp/err" || bad "two pavements, merge with the target: $(cat "$tmp/err")"
+grep -q '"realizations_done": 80' "$tmp/trm.json" && grep -q '"stopped_by": "target_rse"' "$tmp/trm.json" \
+  && ok "two pavements, merge with the target: stopped by target_rse at 80" || bad "two pavements merge stop: $(grep -e realizations_done -e stopped_by "$tmp/trm.json")"
+pd_same_outputs "$tmp/tr1" "$tmp/trm" small "$tmp/tr1.json" "$tmp/trm.json" "two pavements with the target: shards + merge = the single run" shards
+# a shard of the previous format (version 2: the first pavement only) is refused with the reason
+python3 - "${T}_1_of_3.h5" "$tmp/v2.h5" <<'PY'
+import struct, sys
+d = bytearray(open(sys.argv[1], "rb").read())
+i = d.find(b"PDPARTL1")
+assert i >= 0 and struct.unpack_from("=I", d, i + 12)[0] == 3
+struct.pack_into("=I", d, i + 12, 2)  # the format version after the magic and the byte-order mark
+open(sys.argv[2], "wb").write(d)
+PY
+refuse "a shard of partial format version 2" "format version 2 (an older pavedyn), this build reads version 3" "$tmp/v2.h5" "${T}_2_of_3.h5" "${T}_3_of_3.h5"
 pd_done

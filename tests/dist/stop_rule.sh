@@ -4,7 +4,8 @@
 # the second block on) where the relative standard error of the fleet's mean trace quantity (DLC
 # here: no [pavement]) is below X; the JSON says realizations_done and stopped_by; the result does
 # not depend on the batch size or the thread count; a target that is not reached runs the study's
-# count (stopped_by count); bad values exit 2. (MPI ranks: tests/dist/mpi_runs.sh.)
+# count (stopped_by count); bad values exit 2; with several pavements the largest rse over them
+# drives the rule. (MPI ranks: tests/dist/mpi_runs.sh.)
 # Environment: PAVEDYN, PD_ROOT. Skips (77) without python3.
 . "$PD_ROOT/tests/testutil/cli_test.sh"
 pd_need python3
@@ -46,4 +47,25 @@ for v in 0 -3 1.5 x; do
   out=$("$PAVEDYN" run "$tmp/fleet.ini" --target-rse 0.1 --stop-round "$v" --out-dir "$tmp/x" 2>&1); rc=$?
   [ $rc -eq 2 ] && [ ! -e "$tmp/x" ] && ok "--stop-round $v: exit 2" || bad "--stop-round $v: rc=$rc $out"
 done
+# several pavements: the rule holds when the largest rse over the pavements is below the target
+# (docs/batch.md "Stop rule"): with the 16 in pavement (the larger rse here) the run stops at 80 of
+# 120, where the first pavement alone (the same file without [pavement.thick]) stops at 40
+pd_two_pavements "$tmp/two.ini" 120
+head -n -4 "$tmp/two.ini" > "$tmp/first.ini"
+grep -q 'thick' "$tmp/first.ini" && bad "first.ini still has the second pavement"
+for f in two first; do
+  OMP_NUM_THREADS=2 "$PAVEDYN" run "$tmp/$f.ini" --backend simd --target-rse 0.2 --stop-round 2 --json --quiet --no-figures \
+    --out-dir "$tmp/p_$f" > "$tmp/p_$f.json" 2>"$tmp/err" || bad "$f pavement(s) with the target: $(cat "$tmp/err")"
+done
+python3 - "$tmp/p_two.json" "$tmp/p_first.json" "$tmp/p_two/small_convergence.csv" <<'PY' \
+  && ok "two pavements: the larger rse drives the stop (80 realizations; the first alone: 40, its rse already below 0.2 there)" \
+  || bad "stop rule over the pavements"
+import csv, json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["stopped_by"] == "target_rse" and a["realizations_done"] == 80, (a["stopped_by"], a["realizations_done"])
+assert b["stopped_by"] == "target_rse" and b["realizations_done"] == 40, (b["stopped_by"], b["realizations_done"])
+rows = {int(r["realizations"]): float(r["rse"]) for r in csv.DictReader(open(sys.argv[3]))}
+assert rows[40] < 0.2, rows  # the first pavement's trace (STEM_convergence.csv) met the target at 40
+assert [p["name"] for p in a["pavements"]] == ["default", "thick"]
+PY
 pd_done

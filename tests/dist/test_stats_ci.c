@@ -207,6 +207,63 @@ static void test_coverage(pd_context *ctx)
     free(r);
 }
 
+/* The stop rule's metric over several pavements (pd_study_stop_metric; docs/batch.md "Stop rule"):
+ * the largest relative standard error over the pavements' damage traces. Two accumulators fed the
+ * same 40 realizations (type 0 only) with damage per pass x_k = c + a (k mod 10): mean and se in
+ * closed form (se = sd / sqrt(n)); the metric is the larger rse whichever order they are given in. */
+static double rse_closed(double c, double a, int n)
+{
+    double sum = 0.0, sum2 = 0.0;
+    for (int k = 0; k < n; k++) {
+        double x = c + a * (double)(k % 10);
+        sum += x;
+        sum2 += x * x;
+    }
+    double mean = sum / n, se = sqrt((sum2 - sum * sum / n) / (n - 1) / n);
+    return se / mean;
+}
+
+static void test_stop_metric(pd_context *ctx)
+{
+    pd_study s;
+    make_study(&s, 10);
+    s.damage.enabled = 1;
+    const int n = 40;
+    pd_realization_result *r = calloc((size_t)n, sizeof *r);
+    double *xa = calloc((size_t)n, sizeof *xa), *xb = calloc((size_t)n, sizeof *xb);
+    double agg[4] = { 0 };
+    for (int k = 0; k < n; k++) {
+        result(&r[k], (uint32_t)k, 0, 0.1, 0.2, agg);
+        xa[k] = 1.0 + 0.01 * (double)(k % 10); /* small spread: rse ~ 4e-3 */
+        xb[k] = 1.0 + 0.5 * (double)(k % 10);  /* large spread: rse ~ 7e-2 */
+    }
+    pd_fleet_blocks *a = NULL, *b = NULL;
+    pd_test_status(pd_fleet_blocks_create(ctx, &s, &a), PD_OK, "blocks a");
+    pd_test_status(pd_fleet_blocks_create(ctx, &s, &b), PD_OK, "blocks b");
+    const pd_fleet_blocks *ab[2] = { a, b }, *ba[2] = { b, a }, *one[1] = { a };
+    /* one closed block: no metric yet (NaN never meets a target) */
+    pd_fleet_blocks_add(a, r, 10, xa);
+    pd_fleet_blocks_add(b, r, 10, xb);
+    pd_fleet_blocks_close(a);
+    pd_fleet_blocks_close(b);
+    pd_test_check(isnan(pd_study_stop_metric(ab, 2)), "one block: metric NaN");
+    pd_fleet_blocks_add(a, r + 10, (size_t)(n - 10), xa + 10);
+    pd_fleet_blocks_add(b, r + 10, (size_t)(n - 10), xb + 10);
+    pd_fleet_blocks_close(a);
+    pd_fleet_blocks_close(b);
+    pd_test_str_contains(pd_fleet_blocks_quantity(a), "damage_per_pass", "trace quantity: damage per pass");
+    double ra = rse_closed(1.0, 0.01, n), rb = rse_closed(1.0, 0.5, n);
+    pd_test_check(ra < rb, "the second pavement has the larger rse (%.4g < %.4g)", ra, rb);
+    pd_test_close(pd_study_stop_metric(one, 1), ra, 1e-9, 0, "one pavement: its rse (closed form)");
+    pd_test_close(pd_study_stop_metric(ab, 2), rb, 1e-9, 0, "two pavements: the larger rse (closed form)");
+    pd_test_check(pd_study_stop_metric(ab, 2) == pd_study_stop_metric(ba, 2), "the largest whatever the order");
+    pd_fleet_blocks_destroy(a);
+    pd_fleet_blocks_destroy(b);
+    free(xa);
+    free(xb);
+    free(r);
+}
+
 int main(void)
 {
     pd_context *ctx = NULL;
@@ -215,6 +272,7 @@ int main(void)
     test_means(ctx);
     test_blocks(ctx);
     test_coverage(ctx);
+    test_stop_metric(ctx);
     pd_context_destroy(ctx);
     return pd_test_done();
 }

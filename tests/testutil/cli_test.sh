@@ -7,13 +7,21 @@
 #   $tmp                         a fresh directory, removed when the script exits
 #   pd_small_fleet FILE [REALIZATIONS] [STATS_BLOCK]
 #                                the small two-type fleet study of these tests (default 70, 20)
-#   pd_coarse_pavement FILE      a coarse copy of the baseline pavement (12 in mesh: a cheap plan)
+#   pd_coarse_pavement FILE [THICKNESS]
+#                                a coarse copy of the baseline pavement (12 in mesh: a cheap plan;
+#                                slab thickness default 14 in)
+#   pd_two_pavements FILE [REALIZATIONS] [STATS_BLOCK]
+#                                the small fleet with a damage stage on two pavements (issue 11):
+#                                [pavement] (14 in) and [pavement.thick] (16 in, [damage.thick] with
+#                                the same 21 degF top-bottom difference); pavement files beside FILE
+#                                (default 47 realizations, blocks of 10: the last block partial)
 #   pd_json_same A B [KEY...]    the two JSON files agree but for the timings, the host's
 #                                threads/lanes/device text, the file paths and the extra KEYs
 #   pd_same_outputs DIR_A DIR_B STEM JSON_A JSON_B WHAT [KEY...]
 #                                one PASS / FAIL line: every CSV of DIR_A byte for byte in DIR_B,
 #                                the JSON (pd_json_same with the KEYs), and STEM.h5 by h5diff but
-#                                for the root attributes wall_time_s and device
+#                                for the root attributes wall_time_s and device, with the same
+#                                objects (h5ls -r: h5diff is silent about an object only one has)
 # Environment: PAVEDYN (binary), PD_ROOT (source tree), as ctest sets them.
 set -u
 pass=0; fail=0
@@ -59,12 +67,32 @@ slab_length = 30 ft
 node_spacing = 12 in
 subgrade_k = 200 pci
 [concrete]
-thickness = 14 in
+thickness = ${2:-14 in}
 modulus = 4e6 psi
 poisson = 0.15
 modulus_of_rupture = 650 psi
 [lane]
 width = 12 ft
+INI
+}
+
+pd_two_pavements() {
+  local d
+  d=$(dirname "$1")
+  pd_coarse_pavement "$d/pav2_14in.ini"
+  pd_coarse_pavement "$d/pav2_16in.ini" "16 in"
+  pd_small_fleet "$1" "${2:-47}" "${3:-10}"
+  sed -i -e 's/^slabs = 5$/slabs = 7/' -e 's/^slabs_analysed = 1$/slabs_analysed = 3/' "$1"
+  cat >> "$1" <<INI
+[pavement]
+file = pav2_14in.ini
+[damage]
+fatigue = zmd
+wander_offsets = 5
+[pavement.thick]
+file = pav2_16in.ini
+[damage.thick]
+gradient = 1.3125 degF/in
 INI
 }
 
@@ -87,5 +115,7 @@ pd_same_outputs() {
   pd_json_same "$ja" "$jb" "$@" || { d=1; echo "  json differs"; }
   h5diff "$a/$stem.h5" "$b/$stem.h5" > "$tmp/h5d" 2>&1
   grep -v -e 'wall_time_s of' -e 'device of' -e 'differences found' "$tmp/h5d" | grep -q . && { d=1; head -5 "$tmp/h5d"; }
+  # h5diff says nothing of an object only one file has: the same objects and shapes in both
+  cmp -s <(h5ls -r "$a/$stem.h5" 2>&1) <(h5ls -r "$b/$stem.h5" 2>&1) || { d=1; echo "  $stem.h5: other objects"; }
   [ $d -eq 0 ] && ok "$what" || bad "$what"
 }
