@@ -98,9 +98,13 @@ target_link_libraries(pavedyn
   PRIVATE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} PkgConfig::FFTW3 PkgConfig::INIH
           HDF5::HDF5 SuiteSparse::CHOLMOD Random123::Random123 ${PD_LIBM})
 set(PD_PC_EXTRA_LIBS "")
+# pavedyn.pc's Libs: OpenMP is a PUBLIC dependency of the static library (its GOMP calls), so a
+# consumer linking with pkg-config needs the OpenMP flag too (tests/install links one statically).
+set(PD_PC_PUBLIC_LIBS "${OpenMP_C_FLAGS}")
 if(PAVEDYN_SANITIZE)
   # A sanitized static library needs the sanitizer runtime in whatever links it.
   target_link_options(pavedyn INTERFACE -fsanitize=address,undefined)
+  string(APPEND PD_PC_PUBLIC_LIBS " -fsanitize=address,undefined")
 endif()
 if(PAVEDYN_USE_OPENCL)
   target_link_libraries(pavedyn PRIVATE OpenCL::OpenCL)

@@ -26,5 +26,14 @@ if cmake -S "$PD_ROOT/tests/install/consumer" -B "$t/cb" -DCMAKE_PREFIX_PATH="$t
    cmake --build "$t/cb" >"$t/build.log" 2>&1 && "$t/cb/consumer"; then ok "find_package(pavedyn) consumer builds and runs"
 else bad "find_package consumer"; tail -n 20 "$t/cfg.log" "$t/build.log"; fi
 if PKG_CONFIG_PATH="$t/prefix/lib/pkgconfig" pkg-config --cflags --libs pavedyn >/dev/null 2>&1; then ok "pkg-config pavedyn"; else bad "pkg-config pavedyn"; fi
+# The same consumer linked with nothing but pkg-config's static flags (libpavedyn.a and every
+# private dependency from Libs.private / Requires.private): the .pc file must name all of them.
+# --define-prefix: the .pc was configured for CMAKE_INSTALL_PREFIX; this install is elsewhere.
+pc() { PKG_CONFIG_PATH="$t/prefix/lib/pkgconfig" pkg-config --define-prefix "$@" pavedyn; }
+if command -v pkg-config >/dev/null && pc --exists; then
+  if ${cc:-cc} -std=c11 $(pc --cflags) "$PD_ROOT/tests/install/consumer/main.c" -o "$t/consumer_pc" $(pc --static --libs) \
+       >"$t/pc.log" 2>&1 && "$t/consumer_pc" >/dev/null; then ok "consumer linked with pkg-config --static --libs pavedyn builds and runs"
+  else bad "static link with pkg-config --static --libs pavedyn: $(pc --static --libs)"; tail -n 20 "$t/pc.log"; fi
+else bad "pkg-config --define-prefix pavedyn"; fi
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
