@@ -10,14 +10,38 @@ export OMP_NUM_THREADS=2
 pd_small_fleet "$tmp/fleet.ini" 400 20
 run() { "$PAVEDYN" run "$tmp/fleet.ini" --backend simd --batch 20 --quiet "$@"; }
 run --json --out-dir "$tmp/full" > "$tmp/full.json" 2>"$tmp/err" || bad "uninterrupted run: $(cat "$tmp/err")"
-# the binary itself in the background (a shell function would leave it running when killed)
-"$PAVEDYN" run "$tmp/fleet.ini" --backend simd --batch 20 --quiet --checkpoint "$tmp/ck.h5" --checkpoint-every 0.2 \
-  --out-dir "$tmp/out" > /dev/null 2>&1 &
-pid=$!
-for i in $(seq 1 600); do [ -s "$tmp/ck.h5" ] && break; sleep 0.1; done
-sleep 1
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-nxt=$(h5dump -a /next "$tmp/ck.h5" 2>/dev/null | sed -n 's/.*(0): \([0-9]*\).*/\1/p')
+# The kill waits on a condition, not on a time: the run is paused (SIGSTOP) while its checkpoint is
+# read, so it cannot finish or write another one between the read and the kill; it is killed
+# (SIGKILL) as soon as the checkpoint names a block boundary strictly inside (0, 400), else it
+# continues. A run that ends before such a checkpoint was seen (a very fast machine) is tried again
+# with a shorter checkpoint period, at most 3 times.
+# alive PID: the process runs or is stopped (not ended; a zombie is ended: it waits for `wait`)
+alive() { local st; st=$(sed 's/.*) //' /proc/$1/stat 2>/dev/null | cut -d' ' -f1); [ -n "$st" ] && [ "$st" != Z ]; }
+ck_next() { h5dump -a /next "$1" 2>/dev/null | sed -n 's/.*(0): \([0-9]*\).*/\1/p'; }
+nxt=; finished=0
+for every in 0.2 0.05 0.01; do
+  rm -rf "$tmp/ck.h5" "$tmp"/ck.h5.tmp* "$tmp/out"
+  # the binary itself in the background (a shell function would leave it running when killed)
+  "$PAVEDYN" run "$tmp/fleet.ini" --backend simd --batch 20 --quiet --checkpoint "$tmp/ck.h5" --checkpoint-every $every \
+    --out-dir "$tmp/out" > /dev/null 2>&1 &
+  pid=$!
+  nxt=; finished=1
+  for i in $(seq 1 6000); do
+    alive $pid && kill -STOP $pid 2>/dev/null || break   # the run ended
+    if [ -s "$tmp/ck.h5" ]; then
+      n=$(ck_next "$tmp/ck.h5")
+      if [ -n "$n" ] && [ "$n" -gt 0 ] && [ "$n" -lt 400 ]; then
+        kill -9 $pid; finished=0; break
+      fi
+    fi
+    kill -CONT $pid 2>/dev/null
+    sleep 0.02
+  done
+  wait $pid 2>/dev/null
+  [ $finished -eq 0 ] && break
+  echo "note: the run ended before a checkpoint inside (0, 400) was seen (checkpoint every $every s); again"
+done
+nxt=$(ck_next "$tmp/ck.h5")
 [ -n "$nxt" ] && [ "$nxt" -gt 0 ] && [ "$nxt" -lt 400 ] && [ $((nxt % 20)) -eq 0 ] && [ ! -e "$tmp/out/small.h5" ] \
   && ok "killed mid-way (SIGKILL) with a checkpoint at realization $nxt (a block boundary), no output committed" \
   || bad "checkpoint before the kill: next=$nxt $(ls "$tmp/out" 2>&1)"
