@@ -148,6 +148,20 @@ double pd_batch_now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+double pd_batch_thread_cpu(void)
+{
+    struct timespec t;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return 0.0;
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+double pd_batch_process_cpu(void)
+{
+    struct timespec t;
+    if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0) return 0.0;
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 pd_context *pd_batch_worker_context(pd_context *ctx)
 {
     pd_context *w = NULL;
@@ -293,21 +307,23 @@ static pd_status scalar_vehicle(pd_backend *b, pd_bv_job *job)
     cpu_block k;
     int rc = block_alloc(b->ctx, job, 1, &k);
     if (rc) return rc;
-    double steps = 0.0, tk = 0.0;
+    double steps = 0.0, tk = 0.0, tc = 0.0;
     for (size_t j = 0; j < job->n && !rc; j++) {
         rc = job->prepare(job, b->ctx, j, 1, 0, k.par, k.x, k.aux, k.road, 1);
         if (rc) break;
         block_poison(job, 1, &k);
         steps += k.aux[PD_BA_NSTEPS];
-        double t0 = pd_batch_now();
+        double t0 = pd_batch_now(), c0 = pd_batch_thread_cpu();
         const pd_bv_launch a = block_launch(job, 1, &k, (long)k.aux[PD_BA_NSTEPS]);
         LANE_FN[job->variant](&a);
         tk += pd_batch_now() - t0;
+        tc += pd_batch_thread_cpu() - c0;
         rc = job->finish(job, b->ctx, j, 1, 0, k.rs, k.P);
     }
     block_free(b->ctx, &k);
     job->lane_steps = steps;
     job->seconds_kernel = tk;
+    job->cpu_seconds_kernel = tc;
     return rc;
 }
 
@@ -325,7 +341,7 @@ static pd_status simd_vehicle(pd_backend *b, pd_bv_job *job)
     if ((size_t)threads > nb) threads = (int)nb;
     lane_failure *fail = pd_calloc(b->ctx, (size_t)threads, sizeof *fail);
     double *tsteps = pd_calloc(b->ctx, (size_t)threads, sizeof *tsteps);
-    double *tkern = pd_calloc(b->ctx, (size_t)threads, sizeof *tkern);
+    double *tkern = pd_calloc(b->ctx, 2 * (size_t)threads, sizeof *tkern); /* wall [t], CPU [threads + t] */
     if (!fail || !tsteps || !tkern) {
         pd_free(b->ctx, fail);
         pd_free(b->ctx, tsteps);
@@ -363,10 +379,11 @@ static pd_status simd_vehicle(pd_backend *b, pd_bv_job *job)
             double smax = 0.0;
             for (l = 0; l < W; l++) smax = k.aux[PD_BA_NSTEPS * W + l] > smax ? k.aux[PD_BA_NSTEPS * W + l] : smax;
             for (l = 0; l < nl; l++) tsteps[t] += k.aux[PD_BA_NSTEPS * W + l];
-            double t0 = pd_batch_now();
+            double t0 = pd_batch_now(), c0 = pd_batch_thread_cpu();
             const pd_bv_launch a = block_launch(job, W, &k, (long)smax);
             run(&a);
             tkern[t] += pd_batch_now() - t0;
+            tkern[threads + t] += pd_batch_thread_cpu() - c0;
             for (l = 0; l < nl && !rc; l++) rc = job->finish(job, w, j0 + l, W, l, k.rs, k.P + l * job->pstride);
             if (rc) note_failure(&fail[t], j0 + l - 1, rc, w);
         }
@@ -374,13 +391,15 @@ static pd_status simd_vehicle(pd_backend *b, pd_bv_job *job)
         if (w != b->ctx) pd_context_destroy(w);
     }
     int rc = report_failures(b->ctx, fail, threads);
-    double steps = 0.0, tk = 0.0;
+    double steps = 0.0, tk = 0.0, tc = 0.0;
     for (int t = 0; t < threads; t++) {
         steps += tsteps[t];
         tk += tkern[t];
+        tc += tkern[threads + t];
     }
     job->lane_steps = steps;
     job->seconds_kernel = tk / threads;
+    job->cpu_seconds_kernel = tc;
     pd_free(b->ctx, fail);
     pd_free(b->ctx, tsteps);
     pd_free(b->ctx, tkern);

@@ -377,6 +377,7 @@ static pd_status ocl_vehicle(pd_backend *b, pd_bv_job *job)
     if (job->variant < 0 || job->variant >= PD_BV_NVARIANTS) return pd_error(b->ctx, PD_ERR_INVALID, "bad kernel variant");
     job->lane_steps = 0.0;
     job->seconds_kernel = 0.0;
+    job->cpu_seconds_kernel = 0.0;
     if (job->n == 0) return PD_OK;
     const pd_cl_state *st = b->impl;
     /* block form on CPU devices (one work-item runs a lane block with the C backend's block
@@ -426,7 +427,9 @@ static pd_status ocl_vehicle(pd_backend *b, pd_bv_job *job)
     }
     if (!rc) {
         cl_int e = clFinish(pd_cl_queue(b));
-        double t0 = pd_batch_now();
+        /* CPU time of the whole process over the launch: on a CPU device (PoCL) the worker threads'
+         * time, the host thread waits in clFinish */
+        double t0 = pd_batch_now(), c0 = pd_batch_process_cpu();
         /* block form: one block per work-group, so the device's threads share the blocks */
         size_t local = block ? 1 : 64, global = (items + local - 1) / local * local;
         if (e == CL_SUCCESS) e = clEnqueueNDRangeKernel(pd_cl_queue(b), k, 1, NULL, &global, &local, 0, NULL, NULL);
@@ -437,6 +440,7 @@ static pd_status ocl_vehicle(pd_backend *b, pd_bv_job *job)
         }
         if (e == CL_SUCCESS) e = clFinish(pd_cl_queue(b));
         job->seconds_kernel = pd_batch_now() - t0;
+        job->cpu_seconds_kernel = pd_batch_process_cpu() - c0;
         if (e != CL_SUCCESS) rc = pd_cl_fail(ctx, e, "vehicle kernel (clEnqueueNDRangeKernel / clFinish)");
     }
     if (!rc) {

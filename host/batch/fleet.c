@@ -604,6 +604,7 @@ pd_status pd_fleet_run(pd_fleet *f, uint32_t first, size_t n, const pd_realizati
         rc = f->b->ops->vehicle(f->b, &job);
         f->last.lane_steps += job.lane_steps;
         f->last.seconds_kernel += job.seconds_kernel;
+        f->last.cpu_seconds_kernel += job.cpu_seconds_kernel;
         f->last.flops += job.lane_steps * T->info.flops_per_step;
         i0 = i1;
     }

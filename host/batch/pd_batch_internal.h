@@ -38,6 +38,7 @@ struct pd_bv_job {
     /* out */
     double lane_steps;   /* useful lane-steps integrated (sum of aux NSTEPS over the n lanes) */
     double seconds_kernel; /* wall time of the integration itself (no prepare / finish) */
+    double cpu_seconds_kernel; /* CPU time of the integration, all threads summed (0: not measured) */
 };
 
 typedef struct pd_backend_ops {
@@ -89,6 +90,9 @@ pd_context *pd_batch_worker_context(pd_context *ctx);
 pd_status pd_batch_forward_error(pd_context *ctx, pd_context *w, int status);
 /* Monotonic wall clock (s). */
 double pd_batch_now(void);
+/* CPU time (s) of the calling thread, and of the whole process. */
+double pd_batch_thread_cpu(void);
+double pd_batch_process_cpu(void);
 
 /* Host staging of a device vehicle launch (OpenCL, CUDA): every array holds the n lanes, padded to
  * W = a multiple of the road block width rbw (the padding lanes copies of lane 0, their results

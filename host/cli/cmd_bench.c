@@ -36,8 +36,8 @@ static const char *const VEHICLES[BENCH_VEHICLES] = { "single", "walking_beam", 
 typedef struct {
     int ok;
     char why[320];
-    double steps_per_s, realizations_per_s, realizations_per_s_kernel, flops_per_step, fpops_per_step, realizations,
-        seconds, kernel_seconds;
+    double steps_per_s, steps_per_cpu_s, realizations_per_s, realizations_per_s_kernel, flops_per_step, fpops_per_step, realizations,
+        seconds, kernel_seconds, kernel_cpu_seconds;
     int variant;
 } vehicle_row;
 
@@ -78,7 +78,7 @@ static void bench_vehicle(pd_context *ctx, pd_backend *b, const pd_study *s, siz
     memset(r, 0, sizeof *r);
     int rc = pd_fleet_create(ctx, s, b, batch, &f);
     if (!rc) rc = pd_fleet_run(f, 0, batch, NULL, NULL);
-    double steps = 0, kern = 0, wall = 0, n = 0;
+    double steps = 0, kern = 0, cpu = 0, wall = 0, n = 0;
     uint32_t next = (uint32_t)batch;
     while (!rc && wall < seconds) {
         rc = pd_fleet_run(f, next, batch, NULL, NULL);
@@ -86,6 +86,7 @@ static void bench_vehicle(pd_context *ctx, pd_backend *b, const pd_study *s, siz
         pd_fleet_last_run(f, &st);
         steps += st.lane_steps;
         kern += st.seconds_kernel;
+        cpu += st.cpu_seconds_kernel;
         wall += st.seconds;
         n += (double)batch;
         next += (uint32_t)batch;
@@ -100,11 +101,13 @@ static void bench_vehicle(pd_context *ctx, pd_backend *b, const pd_study *s, siz
         r->fpops_per_step = ti.fp_ops_per_step;
         r->variant = ti.variant;
         r->steps_per_s = steps / kern;
+        r->steps_per_cpu_s = cpu > 0.0 ? steps / cpu : NAN; /* per core-second: robust to other jobs' load */
         r->realizations_per_s = n / wall;
         r->realizations_per_s_kernel = n / kern;
         r->realizations = n;
         r->seconds = wall;
         r->kernel_seconds = kern;
+        r->kernel_cpu_seconds = cpu;
     }
     pd_fleet_destroy(f);
 }
@@ -408,6 +411,9 @@ int pd_cli_cmd_bench(int argc, char **argv)
                     pd_json_int(&j, "kernel_variant", vr->variant);
                     pd_json_num(&j, "realizations", vr->realizations);
                     pd_json_num(&j, "seconds", vr->seconds);
+                    pd_json_num(&j, "kernel_seconds", vr->kernel_seconds);
+                    pd_json_num(&j, "kernel_cpu_seconds", vr->kernel_cpu_seconds);
+                    pd_json_num(&j, "vehicle_steps_per_cpu_s", vr->steps_per_cpu_s);
                 } else {
                     pd_json_str(&j, "reason", vr->why);
                 }
@@ -417,14 +423,19 @@ int pd_cli_cmd_bench(int argc, char **argv)
         pd_json_arr_end(&j);
         pd_json_arr_begin(&j, "ratios");
         for (int v = 0; v < BENCH_VEHICLES; v++) {
-            double rate[PD_BACKEND_KIND_COUNT];
-            for (int q = 0; q < PD_BACKEND_KIND_COUNT; q++) rate[q] = NAN;
+            double rate[PD_BACKEND_KIND_COUNT], crate[PD_BACKEND_KIND_COUNT];
+            for (int q = 0; q < PD_BACKEND_KIND_COUNT; q++) rate[q] = crate[q] = NAN;
             for (int k = 0; k < nrows; k++)
-                if (rows[k].ok && rows[k].veh[v].ok) rate[rows[k].kind] = rows[k].veh[v].steps_per_s;
+                if (rows[k].ok && rows[k].veh[v].ok) {
+                    rate[rows[k].kind] = rows[k].veh[v].steps_per_s;
+                    crate[rows[k].kind] = rows[k].veh[v].steps_per_cpu_s;
+                }
             pd_json_obj_begin(&j, NULL);
             pd_json_str(&j, "vehicle", VEHICLES[v]);
             pd_json_num(&j, "simd_over_scalar", rate[PD_BACKEND_SIMD] / rate[PD_BACKEND_SCALAR]);
             pd_json_num(&j, "opencl_over_simd", rate[PD_BACKEND_OPENCL] / rate[PD_BACKEND_SIMD]);
+            /* steps per CPU-second: the code's cost, without the share of the cores other jobs took */
+            pd_json_num(&j, "opencl_over_simd_cpu", crate[PD_BACKEND_OPENCL] / crate[PD_BACKEND_SIMD]);
             pd_json_num(&j, "cuda_over_simd", rate[PD_BACKEND_CUDA] / rate[PD_BACKEND_SIMD]);
             pd_json_obj_end(&j);
         }

@@ -192,6 +192,9 @@ typedef struct pd_fleet_run_stats {
     double lane_steps;     /* vehicle steps integrated (each realization's own step count, summed) */
     double seconds;        /* wall time of pd_fleet_run */
     double seconds_kernel; /* of which in the integration kernel (per thread, averaged) */
+    double cpu_seconds_kernel; /* CPU time of the integration kernel, all threads summed (simd: each thread's CPU
+                                  time inside the block calls; opencl: the process's CPU time over the launch;
+                                  0 where not measured): unlike seconds_kernel, not inflated by other jobs */
     double flops;          /* counted model flops of those steps */
 } pd_fleet_run_stats;
 void pd_fleet_last_run(const pd_fleet *f, pd_fleet_run_stats *out);
