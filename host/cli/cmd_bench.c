@@ -70,46 +70,82 @@ static int bench_study(pd_context *ctx, const char *data_dir, const char *vehicl
     return rc;
 }
 
-/* Repeat fleet batches of `batch` realizations until `seconds` have passed (after one warm-up
- * batch: program builds, first touch). */
-static void bench_vehicle(pd_context *ctx, pd_backend *b, const pd_study *s, size_t batch, double seconds, vehicle_row *r)
+/* One backend's measurement of one vehicle: fleet batches of `batch` realizations after one warm-up
+ * batch (program builds, first touch); the backends of a run take turns (bench_vehicles). */
+typedef struct {
+    pd_fleet *f;
+    size_t batch;
+    uint32_t next;
+    int rc;
+    double steps, kern, cpu, wall, n;
+} vehicle_run;
+
+static void vehicle_run_start(pd_context *ctx, pd_backend *b, const pd_study *s, size_t batch, vehicle_run *m)
 {
-    pd_fleet *f = NULL;
-    memset(r, 0, sizeof *r);
-    int rc = pd_fleet_create(ctx, s, b, batch, &f);
-    if (!rc) rc = pd_fleet_run(f, 0, batch, NULL, NULL);
-    double steps = 0, kern = 0, cpu = 0, wall = 0, n = 0;
-    uint32_t next = (uint32_t)batch;
-    while (!rc && wall < seconds) {
-        rc = pd_fleet_run(f, next, batch, NULL, NULL);
+    memset(m, 0, sizeof *m);
+    m->batch = batch;
+    m->rc = pd_fleet_create(ctx, s, b, batch, &m->f);
+    if (!m->rc) m->rc = pd_fleet_run(m->f, 0, batch, NULL, NULL);
+    m->next = (uint32_t)batch;
+}
+
+/* Timed batches until this backend's fleet time reaches `until` seconds. */
+static void vehicle_run_until(vehicle_run *m, double until)
+{
+    while (!m->rc && m->wall < until) {
+        m->rc = pd_fleet_run(m->f, m->next, m->batch, NULL, NULL);
         pd_fleet_run_stats st;
-        pd_fleet_last_run(f, &st);
-        steps += st.lane_steps;
-        kern += st.seconds_kernel;
-        cpu += st.cpu_seconds_kernel;
-        wall += st.seconds;
-        n += (double)batch;
-        next += (uint32_t)batch;
+        pd_fleet_last_run(m->f, &st);
+        m->steps += st.lane_steps;
+        m->kern += st.seconds_kernel;
+        m->cpu += st.cpu_seconds_kernel;
+        m->wall += st.seconds;
+        m->n += (double)m->batch;
+        m->next += (uint32_t)m->batch;
     }
-    if (rc) {
+}
+
+static void vehicle_run_finish(pd_context *ctx, vehicle_run *m, vehicle_row *r)
+{
+    memset(r, 0, sizeof *r);
+    if (m->rc) {
         snprintf(r->why, sizeof r->why, "%s", pd_context_last_error(ctx));
     } else {
         pd_fleet_type_info ti;
-        pd_fleet_type(f, 0, &ti);
+        pd_fleet_type(m->f, 0, &ti);
         r->ok = 1;
         r->flops_per_step = ti.flops_per_step;
         r->fpops_per_step = ti.fp_ops_per_step;
         r->variant = ti.variant;
-        r->steps_per_s = steps / kern;
-        r->steps_per_cpu_s = cpu > 0.0 ? steps / cpu : NAN; /* per core-second: robust to other jobs' load */
-        r->realizations_per_s = n / wall;
-        r->realizations_per_s_kernel = n / kern;
-        r->realizations = n;
-        r->seconds = wall;
-        r->kernel_seconds = kern;
-        r->kernel_cpu_seconds = cpu;
+        r->steps_per_s = m->steps / m->kern;
+        r->steps_per_cpu_s = m->cpu > 0.0 ? m->steps / m->cpu : NAN; /* per core-second */
+        r->realizations_per_s = m->n / m->wall;
+        r->realizations_per_s_kernel = m->n / m->kern;
+        r->realizations = m->n;
+        r->seconds = m->wall;
+        r->kernel_seconds = m->kern;
+        r->kernel_cpu_seconds = m->cpu;
     }
-    pd_fleet_destroy(f);
+    pd_fleet_destroy(m->f);
+    m->f = NULL;
+}
+
+/* Slices per measurement: the backends of a run measure a vehicle in turns of seconds / BENCH_SLICES
+ * each (every backend warmed up first), so a shared machine's load swings reach all of them alike. */
+#define BENCH_SLICES 4
+
+/* Vehicle v on every backend of the run that opened, interleaved (see BENCH_SLICES). */
+static void bench_vehicles(pd_context *ctx, pd_backend *const *bk, bench_row *rows, int nrows, const size_t *batch,
+                           const pd_study *s, int v, double seconds)
+{
+    vehicle_run m[PD_BACKEND_KIND_COUNT];
+    for (int k = 0; k < nrows; k++)
+        if (rows[k].ok) vehicle_run_start(ctx, bk[k], s, batch[k], &m[k]);
+    for (int q = 1; q <= BENCH_SLICES; q++)
+        for (int k = 0; k < nrows; k++)
+            if (rows[k].ok) vehicle_run_until(&m[k], seconds * q / BENCH_SLICES);
+    for (int k = 0; k < nrows; k++)
+        if (rows[k].ok) vehicle_run_finish(ctx, &m[k], &rows[k].veh[v]);
 }
 
 /* The damage stage beside the vehicle integration, same run (issue 9): the embedded default study
@@ -297,6 +333,8 @@ int pd_cli_cmd_bench(int argc, char **argv)
     char data_dir[1024] = "", data_why[320] = "";
     int have_data = pd_study_data_dir(ctx, data_dir, sizeof data_dir) == PD_OK;
     if (!have_data) snprintf(data_why, sizeof data_why, "%s", pd_context_last_error(ctx));
+    pd_backend *bk[PD_BACKEND_KIND_COUNT] = { NULL };
+    size_t batch[PD_BACKEND_KIND_COUNT] = { 0 };
     for (int k = PD_BACKEND_SCALAR; k < PD_BACKEND_KIND_COUNT; k++) {
         if (only) {
             const char *nm = pd_backend_name((pd_backend_kind)k);
@@ -304,7 +342,8 @@ int pd_cli_cmd_bench(int argc, char **argv)
             size_t l = strlen(nm);
             if (!p || (p != only && p[-1] != ',') || (p[l] != '\0' && p[l] != ',')) continue;
         }
-        bench_row *r = &rows[nrows++];
+        bench_row *r = &rows[nrows];
+        pd_backend **b = &bk[nrows++];
         memset(r, 0, sizeof *r);
         r->kind = (pd_backend_kind)k;
         r->rng_blocks_per_s = NAN;
@@ -312,38 +351,38 @@ int pd_cli_cmd_bench(int argc, char **argv)
         pd_backend_config_default(&cfg);
         cfg.kind = r->kind;
         cfg.threads = threads;
-        pd_backend *b = NULL;
-        int rc = pd_backend_create(ctx, &cfg, &b);
+        int rc = pd_backend_create(ctx, &cfg, b);
         if (rc) {
             snprintf(r->why, sizeof r->why, "%s", pd_context_last_error(ctx));
             continue;
         }
         r->ok = 1;
-        snprintf(r->device, sizeof r->device, "%s", pd_backend_device(b));
-        r->lanes = pd_backend_lanes(b);
-        r->threads = pd_backend_threads(b);
-        if (bench_rng(ctx, b, seconds, &r->rng_blocks_per_s)) {
+        snprintf(r->device, sizeof r->device, "%s", pd_backend_device(*b));
+        r->lanes = pd_backend_lanes(*b);
+        r->threads = pd_backend_threads(*b);
+        if (bench_rng(ctx, *b, seconds, &r->rng_blocks_per_s)) {
             r->ok = 0;
             snprintf(r->why, sizeof r->why, "%s", pd_context_last_error(ctx));
         }
         /* launch size: whole SIMD blocks on every thread; devices get enough work-items to fill them */
-        size_t batch = r->kind == PD_BACKEND_SCALAR ? 1
-                       : r->kind == PD_BACKEND_SIMD ? (size_t)(r->lanes * r->threads * 2)
-                       : r->kind == PD_BACKEND_OPENCL ? 256 : 4096;
-        for (int v = 0; v < BENCH_VEHICLES && r->ok; v++) {
-            vehicle_row *vr = &r->veh[v];
-            if (!have_data) {
-                snprintf(vr->why, sizeof vr->why, "%s", data_why);
-                continue;
-            }
-            pd_study *st = malloc(sizeof *st);
-            if (!st || bench_study(ctx, data_dir, VEHICLES[v], st) != PD_OK)
-                snprintf(vr->why, sizeof vr->why, "%s", st ? pd_context_last_error(ctx) : "out of memory");
-            else bench_vehicle(ctx, b, st, batch, seconds, vr);
-            free(st);
-        }
-        pd_backend_destroy(b);
+        batch[nrows - 1] = r->kind == PD_BACKEND_SCALAR ? 1
+                           : r->kind == PD_BACKEND_SIMD ? (size_t)(r->lanes * r->threads * 2)
+                           : r->kind == PD_BACKEND_OPENCL ? 256 : 4096;
     }
+    /* the vehicles one after another, the backends taking turns on each (bench_vehicles) */
+    for (int v = 0; v < BENCH_VEHICLES; v++) {
+        pd_study *st = have_data ? malloc(sizeof *st) : NULL;
+        const char *why = !have_data ? data_why : NULL;
+        if (have_data && (!st || bench_study(ctx, data_dir, VEHICLES[v], st) != PD_OK))
+            why = st ? pd_context_last_error(ctx) : "out of memory";
+        if (why) {
+            for (int k = 0; k < nrows; k++) snprintf(rows[k].veh[v].why, sizeof rows[k].veh[v].why, "%s", why);
+        } else {
+            bench_vehicles(ctx, bk, rows, nrows, batch, st, v, seconds);
+        }
+        free(st);
+    }
+    for (int k = 0; k < nrows; k++) pd_backend_destroy(bk[k]);
     if (only && nrows == 0) {
         pd_context_destroy(ctx);
         return pd_cli_fail(PD_EXIT_INPUT, "bench", "--backend %s: no known backend named (auto is not measured)", only);
