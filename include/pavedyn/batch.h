@@ -50,7 +50,7 @@ typedef struct pd_backend_config {
 #define PD_OPENCL_FORM_AUTO 0
 #define PD_OPENCL_FORM_BLOCK 1 /* one work-item integrates a block of PD_OPENCL_BLOCK_LANES lanes */
 #define PD_OPENCL_FORM_LANE 2  /* one work-item per lane */
-#define PD_OPENCL_BLOCK_LANES 4
+#define PD_OPENCL_BLOCK_LANES 16
 
 void pd_backend_config_default(pd_backend_config *cfg);
 
@@ -192,6 +192,9 @@ typedef struct pd_fleet_run_stats {
     double lane_steps;     /* vehicle steps integrated (each realization's own step count, summed) */
     double seconds;        /* wall time of pd_fleet_run */
     double seconds_kernel; /* of which in the integration kernel (per thread, averaged) */
+    double cpu_seconds_kernel; /* CPU time of the integration kernel, all threads summed (simd: each thread's CPU
+                                  time inside the block calls; opencl: the process's CPU time over the launch;
+                                  0 where not measured): unlike seconds_kernel, not inflated by other jobs */
     double flops;          /* counted model flops of those steps */
 } pd_fleet_run_stats;
 void pd_fleet_last_run(const pd_fleet *f, pd_fleet_run_stats *out);
