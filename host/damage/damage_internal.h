@@ -32,6 +32,9 @@ struct pd_damage_plan {
     double *s0b_aos, *s0t_aos; /* [P][3] for the info struct */
     double *s0pb, *s0pt;   /* [P] major principal stress of the condition, bottom and top */
     double s0_max;
+    int s0_antisym;        /* s0t == -s0b at every point and component (Kirchhoff: the slab module's
+                              condition stress always is): the kernel takes one square root per
+                              point for both surfaces (execute.c, row_kernel) */
     double mr;             /* modulus of rupture */
     double std_damage, std_peak;
     double t_plan;

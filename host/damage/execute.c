@@ -264,8 +264,9 @@ static int batch_geometry(const pd_damage_plan *p, const pd_damage_batch *b, run
 static double flops_row_step(const pd_damage_plan *p, size_t C)
 {
     /* per point: nq sums of C products (2 flops each; C = the columns of the axles on the model at
-     * the step); per surface 3 adds for the totals and (4.12) 7 flops + sqrt */
-    return (double)p->P * (2.0 * (double)C * (double)p->nq + 2.0 * 11.0);
+     * the step); per surface 3 adds for the totals and (4.12) 7 flops + sqrt; with s0t = -s0b
+     * (row_kernel) 3 adds and (4.12) 10 flops + one sqrt for both surfaces */
+    return (double)p->P * (2.0 * (double)C * (double)p->nq + (p->s0_antisym ? 13.0 : 2.0 * 11.0));
 }
 
 static void grid_pos(double x, double h, long *i0, double w[4]);
@@ -466,6 +467,49 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
     double *restrict sv = w->buf + 4 * P;
     const double kk = (double)k;
     /* points sorted by x: axle a owns the points [seg[a], seg[a + 1]) nearest to it */
+    if (p->s0_antisym) {
+        /* top = -bottom in every component (s0t = -s0b, and a mechanical load's top components are
+         * the negatives of the bottom ones): xt = fl(-bx - ox) = -fl(bx + ox) = -xb, likewise yt
+         * and zt (round to nearest is symmetric), so dt = -db, dt dt = db db and the square root of
+         * the general form below is the same number on both surfaces; mt = 0.5 (xt + yt) = -mb
+         * and s1t = fl(-mb + sq) = fl(sq - mb). One square root per point instead of two, every
+         * value bitwise the general form's (a zero's sign cannot reach s1: sq >= +0). */
+        for (size_t a = 0; a < A; a++) {
+            double *restrict pkb = TRK(w, P, r, T_O(a, 0)), *restrict pkt = TRK(w, P, r, T_O(a, 1));
+            double *restrict kb = TRK(w, P, r, T_O(a, 2)), *restrict kt = TRK(w, P, r, T_O(a, 3));
+            if (rainflow) {
+#pragma omp simd
+                for (size_t i = seg[a]; i < seg[a + 1]; i++) {
+                    double xb = bx[i] + ox[i], yb = by[i] + oy[i], zb = bt[i] + oz[i];
+                    double db = 0.5 * (xb - yb), mb = 0.5 * (xb + yb);
+                    double sq = sqrt(db * db + zb * zb);
+                    double s1b = mb + sq, s1t = sq - mb;
+                    const double pb = pkb[i], pt = pkt[i], qb = kb[i], qt = kt[i];
+                    const int nbk = s1b > pb, ntk = s1t > pt;
+                    kb[i] = nbk ? kk : qb;
+                    kt[i] = ntk ? kk : qt;
+                    pkb[i] = nbk ? s1b : pb;
+                    pkt[i] = ntk ? s1t : pt;
+                    sv[i] = s1b;
+                    sv[P + i] = s1t;
+                }
+            } else { /* peaks: no history to keep */
+#pragma omp simd
+                for (size_t i = seg[a]; i < seg[a + 1]; i++) {
+                    double xb = bx[i] + ox[i], yb = by[i] + oy[i], zb = bt[i] + oz[i];
+                    double db = 0.5 * (xb - yb), mb = 0.5 * (xb + yb);
+                    double sq = sqrt(db * db + zb * zb);
+                    double s1b = mb + sq, s1t = sq - mb;
+                    const double pb = pkb[i], pt = pkt[i], qb = kb[i], qt = kt[i];
+                    const int nbk = s1b > pb, ntk = s1t > pt;
+                    kb[i] = nbk ? kk : qb;
+                    kt[i] = ntk ? kk : qt;
+                    pkb[i] = nbk ? s1b : pb;
+                    pkt[i] = ntk ? s1t : pt;
+                }
+            }
+        }
+    } else
     for (size_t a = 0; a < A; a++) {
         double *restrict pkb = TRK(w, P, r, T_O(a, 0)), *restrict pkt = TRK(w, P, r, T_O(a, 1));
         double *restrict kb = TRK(w, P, r, T_O(a, 2)), *restrict kt = TRK(w, P, r, T_O(a, 3));

@@ -259,11 +259,13 @@ pd_status pd_damage_condition_stress(pd_slab_model *m, pd_damage_plan *p)
         return rc;
     }
     p->s0_max = -HUGE_VAL;
+    p->s0_antisym = 1;
     for (size_t k = 0; k < P; k++) {
         long n = p->node[k];
         for (int q = 0; q < 3; q++) {
             p->s0b[q * P + k] = p->s0b_aos[3 * k + q] = res.stress_bottom_pa[3 * n + q];
             p->s0t[q * P + k] = p->s0t_aos[3 * k + q] = res.stress_top_pa[3 * n + q];
+            if (!(p->s0t[q * P + k] == -p->s0b[q * P + k])) p->s0_antisym = 0;
         }
         double a, b;
         pd_slab_principal(p->s0b_aos[3 * k], p->s0b_aos[3 * k + 1], p->s0b_aos[3 * k + 2], &a, NULL);
