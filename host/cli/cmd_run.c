@@ -498,7 +498,10 @@ static const char RUN_USAGE[] =
     "A study with [pavement] also runs the damage stage on every batch (issue 9: stresses by\n"
     "influence functions, Miner damage per pass, static vs dynamic, equivalency factors):\n"
     "STEM_damage*.csv, STEM_stress_*.csv, their figures, /damage and /realizations/damage_* in\n"
-    "STEM.h5, JSON key damage.\n\n"
+    "STEM.h5, JSON key damage. Several pavements ([pavement.NAME]): the same for each, the first's\n"
+    "names unchanged, the others' STEM_NAME_damage*.csv, STEM_NAME_stress_*.csv, their figures and\n"
+    "/pavements/NAME/damage, /pavements/NAME/realizations/damage_* (JSON key pavements); every mode\n"
+    "(--shard + merge, --checkpoint/--resume, mpirun) carries all of them.\n\n"
     "Options:\n"
     "  STUDY.ini             the study file (docs/inputs.md); default: the embedded baseline study\n";
 
