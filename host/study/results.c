@@ -79,6 +79,22 @@ static const char *const OUT_SUFFIX[] = { ".h5",          "_summary.csv", "_aggr
                                           "_convergence.csv", "_convergence.gp", "_convergence.png" };
 #define N_OUT_SUFFIX (sizeof OUT_SUFFIX / sizeof OUT_SUFFIX[0])
 
+/* Every output name (after the stem) of a run of study s: OUT_SUFFIX, then for each pavement k > 0
+ * of a study with several the damage stage's names as _<pavement><suffix> (results_damage.c names
+ * them so); their number, at most R_ALL_SUFFIX. */
+#define R_ALL_SUFFIX (N_OUT_SUFFIX * PD_STUDY_MAX_PAVEMENTS)
+typedef char r_suffix[PD_STUDY_NAME_MAX + 40];
+static size_t all_suffixes(const pd_study *s, r_suffix *out)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < N_OUT_SUFFIX; k++) snprintf(out[n++], sizeof out[0], "%s", OUT_SUFFIX[k]);
+    for (int p = 1; s && p < s->npavements && p < PD_STUDY_MAX_PAVEMENTS; p++)
+        for (size_t k = 0; k < N_OUT_SUFFIX; k++)
+            if (strncmp(OUT_SUFFIX[k], "_damage", 7) == 0 || strncmp(OUT_SUFFIX[k], "_stress_", 8) == 0)
+                snprintf(out[n++], sizeof out[0], "_%s%s", s->pavement_name[p], OUT_SUFFIX[k]);
+    return n;
+}
+
 struct pd_results {
     pd_context *ctx;
     const pd_study *s;
@@ -312,19 +328,19 @@ pd_status pd_results_create(pd_context *ctx, const pd_study *s, const char *dir,
         return rc;
     }
     {
-        const char *names[N_OUT_SUFFIX];
-        char *buf[N_OUT_SUFFIX] = { NULL };
-        size_t nn = 0;
-        for (size_t k = 0; k < N_OUT_SUFFIX; k++) {
-            size_t len = strlen(stem) + strlen(OUT_SUFFIX[k]) + 1;
+        const char *names[R_ALL_SUFFIX];
+        char *buf[R_ALL_SUFFIX] = { NULL };
+        r_suffix suf[R_ALL_SUFFIX];
+        size_t ns = all_suffixes(s, suf), nn = 0;
+        for (size_t k = 0; k < ns; k++) {
+            size_t len = strlen(stem) + strlen(suf[k]) + 1;
             buf[k] = pd_malloc(ctx, len);
             if (!buf[k]) break;
-            snprintf(buf[k], len, "%s%s", stem, OUT_SUFFIX[k]);
+            snprintf(buf[k], len, "%s%s", stem, suf[k]);
             names[nn++] = buf[k];
         }
-        rc = nn == N_OUT_SUFFIX ? pd_outfile_clean_stale(ctx, dir, names, nn, &r->stale_removed, &r->stale_kept)
-                                : PD_ERR_NOMEM;
-        for (size_t k = 0; k < N_OUT_SUFFIX; k++) pd_free(ctx, buf[k]);
+        rc = nn == ns ? pd_outfile_clean_stale(ctx, dir, names, nn, &r->stale_removed, &r->stale_kept) : PD_ERR_NOMEM;
+        for (size_t k = 0; k < ns; k++) pd_free(ctx, buf[k]);
         if (rc) {
             results_free(r);
             return rc;
@@ -792,9 +808,11 @@ pd_status pd_results_commit(pd_results *r, const pd_fleet_stats *st, const pd_re
             rc = pd_error(r->ctx, PD_ERR_INVALID, "pd_results_commit: figure %s was not reported (pd_results_figure_done)",
                           pd_outfile_path(r->fig[k].png));
     /* all or nothing: every staged file closed cleanly before any is renamed */
-    int staged[N_OUT_SUFFIX] = { 0 };
-    for (size_t k = 0; !rc && k < N_OUT_SUFFIX; k++) {
-        char *p = out_path(r, OUT_SUFFIX[k]);
+    int staged[R_ALL_SUFFIX] = { 0 };
+    r_suffix suf[R_ALL_SUFFIX];
+    const size_t ns = all_suffixes(r->s, suf);
+    for (size_t k = 0; !rc && k < ns; k++) {
+        char *p = out_path(r, suf[k]);
         if (!p) rc = PD_ERR_NOMEM;
         for (int j = 0; p && j < R_MAXFILES; j++)
             if (r->of[j] && strcmp(pd_outfile_path(r->of[j]), p) == 0) staged[k] = 1;
@@ -808,9 +826,9 @@ pd_status pd_results_commit(pd_results *r, const pd_fleet_stats *st, const pd_re
     /* An output of this stem that this run did not make (figures skipped or failed)
      * would describe an earlier run: remove it, so that the folder never mixes two
      * runs (the stem's lock is still held). */
-    for (size_t k = 0; k < N_OUT_SUFFIX; k++) {
+    for (size_t k = 0; k < ns; k++) {
         if (staged[k]) continue;
-        char *p = out_path(r, OUT_SUFFIX[k]);
+        char *p = out_path(r, suf[k]);
         if (p && unlink(p) != 0 && errno != ENOENT && !rc)
             rc = pd_error(r->ctx, PD_ERR_IO, "%s: cannot remove the previous run's file: %s", p, strerror(errno));
         pd_free(r->ctx, p);

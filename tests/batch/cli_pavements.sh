@@ -214,6 +214,14 @@ INI
   grep -q "small_thick_stress_cycles.csv" "$tmp/o8/small_thick_stress_history.gp" || okf=0
   [ $okf -eq 1 ] && ok "figures per pavement: small_thick_{damage_map,damage_regions,damage_ecdf,stress_history}.png from its own CSV" \
     || bad "figures per pavement: $(ls "$tmp/o8" | grep -c png) PNG"
+  # a rerun without figures into the same folder removes every pavement's figures of the earlier run
+  # (the folder never mixes two runs), and a killed run's temporaries of any pavement are cleaned
+  : > "$tmp/o8/small_thick_damage_map.csv.tmp.999999999"
+  "$PAVEDYN" run "$tmp/two.ini" --out-dir "$tmp/o8" --quiet --no-figures >/dev/null 2>"$tmp/e9" || bad "rerun: $(tail -2 "$tmp/e9")"
+  [ ! -e "$tmp/o8/small_damage_map.png" ] && [ ! -e "$tmp/o8/small_thick_damage_map.png" ] && [ ! -e "$tmp/o8/small_thick_stress_history.gp" ] \
+    && [ -s "$tmp/o8/small_thick_damage_map.csv" ] && [ ! -e "$tmp/o8/small_thick_damage_map.csv.tmp.999999999" ] \
+    && ok "rerun --no-figures: the earlier figures of both pavements removed, a stale temporary of the second cleaned" \
+    || bad "rerun: $(ls "$tmp/o8" | grep -e thick -e tmp | tr '\n' ' ')"
 fi
 # the distributed modes run several pavements (partial format 3; bitwise: tests/dist/*.sh)
 out=$("$PAVEDYN" run "$tmp/four.ini" --shard 1/2 --no-figures --out-dir "$tmp/o6" 2>&1); rc=$?
