@@ -160,13 +160,22 @@ for e in b:
     assert abs(e["dgemm_reference_flops_per_s"] - ref) <= 1e-9 * ref, (e, ref)
     assert abs(e["fraction_of_dgemm"] - e["vehicle_steps_per_s"] * e["model_flops_per_step"] / ref) <= 1e-9 * e["fraction_of_dgemm"], e
 assert sorted({e["name"] for e in b}) == ["scalar", "simd"]
+# kernel CPU time (scalar, simd: the CPU time of each thread inside the kernel calls): the same steps
+# over it, and no more than the wall time of the threads inside the kernel (a thread runs at most all the time)
+thr = {r["name"]: r["threads"] for r in d["rng"]}
+for e in b:
+    steps = e["vehicle_steps_per_s"] * e["kernel_seconds"]
+    assert e["kernel_cpu_seconds"] > 0, e
+    assert abs(e["vehicle_steps_per_cpu_s"] * e["kernel_cpu_seconds"] - steps) <= 1e-9 * steps, e
+    assert e["kernel_cpu_seconds"] <= thr[e["name"]] * e["kernel_seconds"] * (1 + 1e-6) + 1e-5, (e, thr)
+assert all("opencl_over_simd_cpu" in r for r in d["ratios"]), d["ratios"]
 for k in ("dgemm_gflops_before", "dgemm_gflops_after"):
     assert d[k] > 0, (k, d)
 g = d["dgemm"]
 assert abs(g["flops_per_s"] - 0.5 * (g["flops_per_s_before"] + g["flops_per_s_after"])) <= 1e-9 * g["flops_per_s"], g
 assert abs(g["flops_per_s_before"] - 1e9 * d["dgemm_gflops_before"]) <= 1e-6 * g["flops_per_s_before"], g
 assert abs(g["flops_per_s_after"] - 1e9 * d["dgemm_gflops_after"]) <= 1e-6 * g["flops_per_s_after"], g
-' && ok "bench json: every backends entry has the contract keys with positive rates; DGEMM before/after, their mean is the reference" || bad "bench json contract: $out"
+' && ok "bench json: every backends entry has the contract keys with positive rates; DGEMM before/after, their mean is the reference; kernel CPU time within the threads' kernel wall time" || bad "bench json contract: $out"
 fi
 # progress bar with rate and ETA on a terminal (a pseudo-terminal from script(1)); quiet with --quiet
 if command -v script >/dev/null; then
