@@ -77,6 +77,7 @@ typedef struct {
     size_t batch;
     uint32_t next;
     int rc;
+    char why[320]; /* the failure's message, taken when it happened (the backends share ctx) */
     double steps, kern, cpu, wall, n;
 } vehicle_run;
 
@@ -86,11 +87,12 @@ static void vehicle_run_start(pd_context *ctx, pd_backend *b, const pd_study *s,
     m->batch = batch;
     m->rc = pd_fleet_create(ctx, s, b, batch, &m->f);
     if (!m->rc) m->rc = pd_fleet_run(m->f, 0, batch, NULL, NULL);
+    if (m->rc) snprintf(m->why, sizeof m->why, "%s", pd_context_last_error(ctx));
     m->next = (uint32_t)batch;
 }
 
 /* Timed batches until this backend's fleet time reaches `until` seconds. */
-static void vehicle_run_until(vehicle_run *m, double until)
+static void vehicle_run_until(pd_context *ctx, vehicle_run *m, double until)
 {
     while (!m->rc && m->wall < until) {
         m->rc = pd_fleet_run(m->f, m->next, m->batch, NULL, NULL);
@@ -103,13 +105,14 @@ static void vehicle_run_until(vehicle_run *m, double until)
         m->n += (double)m->batch;
         m->next += (uint32_t)m->batch;
     }
+    if (m->rc && !m->why[0]) snprintf(m->why, sizeof m->why, "%s", pd_context_last_error(ctx));
 }
 
-static void vehicle_run_finish(pd_context *ctx, vehicle_run *m, vehicle_row *r)
+static void vehicle_run_finish(vehicle_run *m, vehicle_row *r)
 {
     memset(r, 0, sizeof *r);
     if (m->rc) {
-        snprintf(r->why, sizeof r->why, "%s", pd_context_last_error(ctx));
+        snprintf(r->why, sizeof r->why, "%s", m->why);
     } else {
         pd_fleet_type_info ti;
         pd_fleet_type(m->f, 0, &ti);
@@ -143,9 +146,9 @@ static void bench_vehicles(pd_context *ctx, pd_backend *const *bk, bench_row *ro
         if (rows[k].ok) vehicle_run_start(ctx, bk[k], s, batch[k], &m[k]);
     for (int q = 1; q <= BENCH_SLICES; q++)
         for (int k = 0; k < nrows; k++)
-            if (rows[k].ok) vehicle_run_until(&m[k], seconds * q / BENCH_SLICES);
+            if (rows[k].ok) vehicle_run_until(ctx, &m[k], seconds * q / BENCH_SLICES);
     for (int k = 0; k < nrows; k++)
-        if (rows[k].ok) vehicle_run_finish(ctx, &m[k], &rows[k].veh[v]);
+        if (rows[k].ok) vehicle_run_finish(&m[k], &rows[k].veh[v]);
 }
 
 /* The damage stage beside the vehicle integration, same run (issue 9): the embedded default study
