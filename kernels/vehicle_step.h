@@ -67,16 +67,19 @@ PD_FN void pd_veh_leaf_forces_block(PD_VEH_XSPACE pd_real *x, pd_i32 xs, PD_VEH_
     /* leaf springs (2.14)-(2.18) */
     for (pd_i32 e = 0; e < PD_VEH_NLEAF; e++) {
         pd_i32 lp = PD_VP_LEAF + e * PD_VL_N, jl = PD_VP_JL + e * PD_VEH_NDOF_MAX;
-        pd_real d[PD_VEH_WB], f[PD_VEH_WB];
+        pd_real d[PD_VEH_WB], f[PD_VEH_WB], ex[PD_VEH_WB];
         PD_VEH_LANES d[l] = par[(lp + PD_VL_D0) * ps + l];
         for (pd_i32 k = 0; k < PD_VEH_NDOF; k++) PD_VEH_LANES d[l] += par[(jl + k) * ps + l] * q[k][l];
+        /* the exponentials in a loop of their own (pd_leaf_force = pd_leaf_force_e of pd_leaf_decay:
+         * the same operations), which clang and gcc vectorize; inside the loop below they were not */
+        PD_VEH_LANES ex[l] = pd_leaf_decay(d[l], x[(PD_VS_LD + e) * xs + l], par[(lp + PD_VL_INV_BETA) * ps + l]);
         PD_VEH_LANES
         {
             pd_real f_prev = x[(PD_VS_LF + e) * xs + l];
             pd_real d_prev = x[(PD_VS_LD + e) * xs + l];
-            f[l] = pd_leaf_force(d[l], f_prev, d_prev, par[(lp + PD_VL_K1) * ps + l], par[(lp + PD_VL_K2) * ps + l],
-                                 par[(lp + PD_VL_P) * ps + l], par[(lp + PD_VL_Q) * ps + l],
-                                 par[(lp + PD_VL_INV_BETA) * ps + l], par[(lp + PD_VL_FORM) * ps + l]);
+            f[l] = pd_leaf_force_e(d[l], f_prev, d_prev, par[(lp + PD_VL_K1) * ps + l], par[(lp + PD_VL_K2) * ps + l],
+                                   par[(lp + PD_VL_P) * ps + l], par[(lp + PD_VL_Q) * ps + l],
+                                   par[(lp + PD_VL_FORM) * ps + l], ex[l]);
             x[(PD_VS_LF + e) * xs + l] = f_prev + commit * (f[l] - f_prev);
             x[(PD_VS_LD + e) * xs + l] = d_prev + commit * (d[l] - d_prev);
         }

@@ -18,6 +18,11 @@
  *    E = 2A B(d0) + beta (1 - e) (u - w) (integrating F = Fenv + gap exp(-|dd|/beta) along each
  *    branch). The kernel law, 4000 steps per cycle after the start transient, matches it to 1e-5
  *    for A/beta = 0.2 .. 100 (the linear model's equivalent damping uses this energy).
+ *  - pd_exp (kernels/pd_exp.h, the law's exponential in every backend) against glibc's exp, taken as
+ *    the reference (correctly rounded in practice: glibc documents < 1 ulp): 2e6 pseudo-random
+ *    arguments over [-745, 0], [-1, 0] and [-1e-3, 0] (the law's arguments -|dd|/beta are tiny per
+ *    step), at most 2 ulp apart in the normal range (measured 1 ulp); exp(0) = 1 exactly, exp(-inf) = 0,
+ *    exp(-746) = 0 and exp(-745.1) = the smallest subnormal as glibc, exp(710) = inf, NaN stays NaN.
  * Spring: the Table 3 single-axle drive spring (k1 = 2 x 76,800 lbf/ft, k2 = 2 x 51,200 lbf/ft,
  * beta = 4e-3 ft) at its static deflection (static force 15.55 kip). Tolerances in each check.
  */
@@ -36,8 +41,41 @@ static double leaf(double d, double f, double dp, double p, double q, double for
     return pd_leaf_force(d, f, dp, K1, K2, p, q, 1.0 / BETA, form);
 }
 
+/* distance of a from b in units of b's ulp (b > 0, normal) */
+static double ulps(double a, double b) { return fabs(a - b) / (nextafter(b, INFINITY) - b); }
+
+static void check_exp(void)
+{
+    const double lo[3] = {-745.0, -1.0, -1e-3};
+    unsigned long long s = 88172645463325252ull; /* xorshift64 (Marsaglia 2003) */
+    double worst = 0.0, at = 0.0;
+    long same = 0, total = 0;
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 666667; i++) {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            double x = lo[k] * ((double)(s >> 11) * 0x1.0p-53);
+            double a = pd_exp(x), b = exp(x);
+            total++;
+            same += a == b;
+            if (b >= 2.2250738585072014e-308 && ulps(a, b) > worst) {
+                worst = ulps(a, b);
+                at = x;
+            }
+        }
+    pd_test_check(worst <= 2.0, "pd_exp within 2 ulp of libm's exp (worst %.2f ulp at x = %.17g; %ld of %ld identical)",
+                  worst, at, same, total);
+    pd_test_check(pd_exp(0.0) == 1.0 && pd_exp(-0.0) == 1.0, "pd_exp(0) = 1 exactly");
+    pd_test_check(pd_exp(-INFINITY) == 0.0 && pd_exp(-746.0) == 0.0 && pd_exp(-1e6) == 0.0, "pd_exp: underflow to 0");
+    pd_test_check(pd_exp(-745.1) == exp(-745.1) && pd_exp(-740.0) == exp(-740.0), "pd_exp: subnormal results as libm");
+    pd_test_check(isinf(pd_exp(710.0)) && isinf(pd_exp(INFINITY)), "pd_exp: overflow to inf");
+    pd_test_check(isnan(pd_exp(NAN)), "pd_exp: NaN stays NaN");
+}
+
 int main(void)
 {
+    check_exp();
     double F0 = 15545.8 * VT_LBF;
     double d0 = F0 / (0.5 * (K1 + K2));
 
