@@ -153,7 +153,13 @@ if(PAVEDYN_SIMD_COMPILER)
   if(_pd_kcc_name MATCHES "clang")
     # -Wno-pass-failed: clang reports every `omp simd` lane loop it leaves scalar (the per-lane
     # pd_veh_step) as a warning; docs/batch.md records which loops vectorize
-    set(_pd_kextra -fno-math-errno -fveclib=libmvec -mprefer-vector-width=512 -Wno-pass-failed)
+    # -mllvm -unroll-full-max-count=2: clang's full unroller runs before its loop vectorizer and
+    # unrolled every W-lane `omp simd` loop (trip count W), leaving the SLP vectorizer to rebuild
+    # the vectors, which it did not for most of them (measured: 677 scalar vs 199 vector
+    # arithmetic instructions in pd_batch_cpu_v1.o; with the flag 36 vs 205); the loops then reach
+    # the loop vectorizer intact, with the same operations per lane (the same bits)
+    set(_pd_kextra -fno-math-errno -fveclib=libmvec -mprefer-vector-width=512 -Wno-pass-failed
+                   -mllvm -unroll-full-max-count=2)
   endif()
   foreach(_src IN LISTS PD_CPU_KERNEL_SOURCES)
     get_filename_component(_n "${_src}" NAME_WE)

@@ -22,7 +22,7 @@
  * changes no result: -inf gives 0, +inf gives +inf) and a NaN x is returned as it is.
  *
  * Accuracy against glibc's exp (tests/vehicle/test_vehicle_leaf.c, measured on 2e6 arguments over
- * [-745, 0], [-1, 0] and [-1e-3, 0]): at most 1 ulp apart in the normal range (half of the
+ * [-745, 0], [-1, 0] and [-1e-3, 0]): at most 1 ulp apart in the normal range (93 % of the
  * arguments bit-identical); stated bound in the test: 2 ulp, i.e. relative 4.5e-16. exp(0) = 1
  * exactly. A float build (PD_REAL_FLOAT) keeps the math library's exp.
  */
