@@ -139,7 +139,7 @@ endif()
 set(PAVEDYN_SIMD_COMPILER "${_pd_kcc_default}" CACHE STRING
     "Compiler of the C batch vehicle kernel (the pd_batch_cpu_*.c stubs of cmake/kernels.cmake); empty = the project's C compiler. Default: clang when found and the project compiler is gcc (not with PAVEDYN_SANITIZE).")
 set(PAVEDYN_SIMD_LANES "0" CACHE STRING
-    "Lanes per block of the simd backend's vehicle kernel; 0 = one vector register of doubles (8 on AVX-512). Default 0.")
+    "Lanes per block of the simd backend's vehicle kernel; 0 = one vector register of doubles (8 on AVX-512), two on AVX (8). Default 0.")
 set(_pd_kflags -O3 -std=c11 -ffp-contract=off -fopenmp-simd -DPD_CPU_LANES=${PAVEDYN_SIMD_LANES})
 if(PAVEDYN_SIMD_ARCH)
   list(APPEND _pd_kflags -march=${PAVEDYN_SIMD_ARCH})

@@ -4,7 +4,7 @@
  * PD_VEH_WB is fixed per translation unit).
  *
  * pd_cpu_veh_block_K: one block of W lanes (the simd backend), W = one vector register of doubles
- * (8 on AVX-512): pd_bv_run_block (kernels/pd_batch_vehicle.h), the space-stepped block form of
+ * (8 on AVX-512), two on AVX (8): pd_bv_run_block (kernels/pd_batch_vehicle.h), the space-stepped block form of
  * kernels/vehicle_space.h compiled with PD_VEH_WB = W (every statement an `omp simd` loop over the
  * lanes), roads interleaved road[i*W + l]. Lanes that reached their own step count keep integrating
  * but record nothing (pd_bv_record_axle, pd_bv_after_step), so a lane's results do not depend on the
@@ -19,13 +19,17 @@
 #include "pd_batch_variants.h"
 
 /* Lanes per block: PD_CPU_LANES when given (kernels.cmake: PAVEDYN_SIMD_LANES), else one vector
- * register of doubles. */
+ * register of doubles, except on AVX (no AVX-512): two 256-bit registers, 8 lanes, so that every lane
+ * statement is two independent vector operations (the footprint-spring sum, a chain of dependent
+ * adds across the springs, becomes two chains): measured 8 % less CPU time per realization than 4
+ * lanes on the 2-core Zen 1 (bench/RESULTS.md "Kernel flags and exp"); a lane's results do not
+ * depend on its block, so the bits are the same. */
 #if defined(PD_CPU_LANES) && PD_CPU_LANES > 0
 #define PD_CPU_W PD_CPU_LANES
 #elif defined(__AVX512F__)
 #define PD_CPU_W 8
 #elif defined(__AVX__)
-#define PD_CPU_W 4
+#define PD_CPU_W 8
 #else
 #define PD_CPU_W 2
 #endif
