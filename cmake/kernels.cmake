@@ -139,7 +139,7 @@ endif()
 set(PAVEDYN_SIMD_COMPILER "${_pd_kcc_default}" CACHE STRING
     "Compiler of the C batch vehicle kernel (the pd_batch_cpu_*.c stubs of cmake/kernels.cmake); empty = the project's C compiler. Default: clang when found and the project compiler is gcc (not with PAVEDYN_SANITIZE).")
 set(PAVEDYN_SIMD_LANES "0" CACHE STRING
-    "Lanes per block of the simd backend's vehicle kernel; 0 = one vector register of doubles (8 on AVX-512). Default 0.")
+    "Lanes per block of the simd backend's vehicle kernel; 0 = one vector register of doubles (8 on AVX-512), two on AVX (8). Default 0.")
 set(_pd_kflags -O3 -std=c11 -ffp-contract=off -fopenmp-simd -DPD_CPU_LANES=${PAVEDYN_SIMD_LANES})
 if(PAVEDYN_SIMD_ARCH)
   list(APPEND _pd_kflags -march=${PAVEDYN_SIMD_ARCH})
@@ -153,7 +153,13 @@ if(PAVEDYN_SIMD_COMPILER)
   if(_pd_kcc_name MATCHES "clang")
     # -Wno-pass-failed: clang reports every `omp simd` lane loop it leaves scalar (the per-lane
     # pd_veh_step) as a warning; docs/batch.md records which loops vectorize
-    set(_pd_kextra -fno-math-errno -fveclib=libmvec -mprefer-vector-width=512 -Wno-pass-failed)
+    # -mllvm -unroll-full-max-count=2: clang's full unroller runs before its loop vectorizer and
+    # unrolled every W-lane `omp simd` loop (trip count W), leaving the SLP vectorizer to rebuild
+    # the vectors, which it did not for most of them (measured: 677 scalar vs 199 vector
+    # arithmetic instructions in pd_batch_cpu_v1.o; with the flag 36 vs 205); the loops then reach
+    # the loop vectorizer intact, with the same operations per lane (the same bits)
+    set(_pd_kextra -fno-math-errno -fveclib=libmvec -mprefer-vector-width=512 -Wno-pass-failed
+                   -mllvm -unroll-full-max-count=2)
   endif()
   foreach(_src IN LISTS PD_CPU_KERNEL_SOURCES)
     get_filename_component(_n "${_src}" NAME_WE)
