@@ -19,6 +19,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <cblas.h>
 #include <hdf5.h>
 
 #include "pavedyn/io.h"
@@ -217,48 +218,125 @@ static int solve_direct(pd_slab_model *m, pd_influence_plan *p, const csr *g, co
     return rc;
 }
 
+/* The right-hand sides of adjoint block r0..r0+nc: the recovery rows of g, dense in b[nd][nc]. */
+static void adjoint_rhs(const csr *g, size_t nd, size_t r0, size_t nc, double *b)
+{
+    memset(b, 0, nd * nc * sizeof *b);
+    for (size_t c = 0; c < nc; c++)
+        for (size_t q = g->ptr[r0 + c]; q < g->ptr[r0 + c + 1]; q++) b[c * nd + (size_t)g->col[q]] += g->val[q];
+}
+
+/* Plan k's columns r0..r0+nc: I[l][r0 + c] = f_l . z_c (nt > 1: OpenMP threads over the loads;
+ * the same sums in the same order either way). */
+static void adjoint_recover(pd_influence_plan *const *ps, const csr *fs, size_t n, size_t nd, size_t r0, size_t nc,
+                            const double *z, int nt)
+{
+    for (size_t k = 0; k < n; k++) {
+        pd_influence_plan *p = ps[k];
+        const csr *f = &fs[k];
+        size_t nl = p->n_paths * p->n_stations, nr = p->nr;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+        for (size_t l = 0; l < nl; l++) {
+            double *out = p->data + l * nr + r0;
+            for (size_t c = 0; c < nc; c++) {
+                const double *zc = z + c * nd;
+                double s = 0.0;
+                for (size_t q = f->ptr[l]; q < f->ptr[l + 1]; q++) s += f->val[q] * zc[f->col[q]];
+                out[c] = s;
+            }
+        }
+    }
+}
+
+/* The blocks of the adjoint solve side by side, one block per OpenMP thread at a time, each thread
+ * with its own CHOLMOD common on the one factor (pd_slab_solve_core) and recovering its own block:
+ * the same blocks, solves and sums as the serial loop, so the same values bit for bit. Only when
+ * OpenBLAS runs one thread (CHOLMOD's supernodal BLAS would otherwise start its own threads from
+ * every block: oversubscription, and the BLAS partition is the thread count's). */
+static int solve_adjoint_blocks(pd_slab_model *m, pd_influence_plan *const *ps, const csr *fs, size_t n, const csr *g,
+                                int nt, double *t_solve, double *t_recover, double *worst)
+{
+    pd_context *ctx = m->ctx;
+    size_t nd = m->n_dof, nr = ps[0]->nr, nb = (nr + RHS_BLOCK - 1) / RHS_BLOCK, per = nd * RHS_BLOCK;
+    double *buf = pd_malloc(ctx, (size_t)nt * 3 * per * sizeof *buf);
+    cholmod_common *cc = pd_calloc(ctx, (size_t)nt, sizeof *cc);
+    pd_slab_solve_fail *fail = pd_calloc(ctx, (size_t)nt, sizeof *fail);
+    double *tb = pd_calloc(ctx, 3 * (size_t)nt, sizeof *tb); /* per thread slot: solve s, recover s, berr */
+    int *bad = pd_calloc(ctx, (size_t)nt, sizeof *bad), started = 0, rc = PD_OK;
+    if (!buf || !cc || !fail || !tb || !bad) rc = PD_ERR_NOMEM;
+    for (; rc == PD_OK && started < nt; started++) {
+        if (!cholmod_start(&cc[started])) rc = pd_error(ctx, PD_ERR_CHOLMOD, "cholmod_start failed");
+        cc[started].print = 0; /* the library never prints */
+        cc[started].error_handler = NULL;
+    }
+    for (size_t k0 = 0; k0 < nb && rc == PD_OK; k0 += (size_t)nt) {
+        if ((rc = pd_check_interrupt(ctx)) != PD_OK) break; /* pd_context_set_interrupt: stop between rounds */
+        size_t k1 = k0 + (size_t)nt < nb ? k0 + (size_t)nt : nb;
+        double t0 = pd_slab_now();
+#pragma omp parallel for schedule(static, 1) num_threads(nt)
+        for (size_t k = k0; k < k1; k++) {
+            size_t i = k - k0, r0 = k * RHS_BLOCK, nc = nr - r0 < RHS_BLOCK ? nr - r0 : RHS_BLOCK;
+            double *b = buf + 3 * i * per, *z = b + per, *r = z + per, berr = 0.0;
+            double ta = pd_slab_now();
+            adjoint_rhs(g, nd, r0, nc, b);
+            bad[i] = pd_slab_solve_core(m, &cc[i], b, nc, z, r, &berr, &fail[i]);
+            double tc = pd_slab_now();
+            if (!bad[i]) adjoint_recover(ps, fs, n, nd, r0, nc, z, 1);
+            tb[3 * i] = tc - ta;
+            tb[3 * i + 1] = pd_slab_now() - tc;
+            tb[3 * i + 2] = berr;
+        }
+        /* the round's wall time, split by the threads' solve and recovery times */
+        double wall = pd_slab_now() - t0, ts = 0.0, tr = 0.0;
+        for (size_t i = 0; i < k1 - k0; i++) {
+            ts += tb[3 * i];
+            tr += tb[3 * i + 1];
+            if (tb[3 * i + 2] > *worst) *worst = tb[3 * i + 2];
+        }
+        *t_solve += ts + tr > 0.0 ? wall * ts / (ts + tr) : 0.0;
+        *t_recover += ts + tr > 0.0 ? wall * tr / (ts + tr) : 0.0;
+        for (size_t i = 0; i < k1 - k0 && rc == PD_OK; i++)
+            if (bad[i]) rc = pd_slab_solve_report(ctx, &fail[i]);
+    }
+    for (int t = 0; t < started; t++) cholmod_finish(&cc[t]);
+    pd_free(ctx, buf);
+    pd_free(ctx, cc);
+    pd_free(ctx, fail);
+    pd_free(ctx, tb);
+    pd_free(ctx, bad);
+    return rc;
+}
+
 /* Adjoint solves Z = K^-1 G^T (one per response, blocks of RHS_BLOCK per CHOLMOD call) shared by
  * n plans with the same response operator g; plan k's values are Z^T F_k. */
 static int solve_adjoint(pd_slab_model *m, pd_influence_plan *const *ps, const csr *fs, size_t n, const csr *g)
 {
     pd_context *ctx = m->ctx;
     size_t nd = m->n_dof, nr = ps[0]->nr;
-    double *b = pd_malloc(ctx, nd * RHS_BLOCK * sizeof *b), *z = pd_malloc(ctx, nd * RHS_BLOCK * sizeof *z);
-    if (!b || !z) {
-        pd_free(ctx, b);
-        pd_free(ctx, z);
-        return PD_ERR_NOMEM;
-    }
     int rc = PD_OK, nt = pd_slab_threads(ctx);
     double t_solve = 0.0, t_recover = 0.0, worst = 0.0;
-    for (size_t r0 = 0; r0 < nr && rc == PD_OK; r0 += RHS_BLOCK) {
-        if ((rc = pd_check_interrupt(ctx)) != PD_OK) break; /* pd_context_set_interrupt: stop between blocks */
-        size_t nc = nr - r0 < RHS_BLOCK ? nr - r0 : RHS_BLOCK;
-        memset(b, 0, nd * nc * sizeof *b);
-        for (size_t c = 0; c < nc; c++)
-            for (size_t q = g->ptr[r0 + c]; q < g->ptr[r0 + c + 1]; q++) b[c * nd + (size_t)g->col[q]] += g->val[q];
-        double t0 = pd_slab_now(), berr = 0.0;
-        rc = pd_slab_solve_multi(m, b, nc, z, &berr);
-        t_solve += pd_slab_now() - t0;
-        if (berr > worst) worst = berr;
-        if (rc) break;
-        t0 = pd_slab_now();
-        for (size_t k = 0; k < n; k++) {
-            pd_influence_plan *p = ps[k];
-            const csr *f = &fs[k];
-            size_t nl = p->n_paths * p->n_stations;
-#pragma omp parallel for schedule(static) num_threads(nt)
-            for (size_t l = 0; l < nl; l++) {
-                double *out = p->data + l * nr + r0;
-                for (size_t c = 0; c < nc; c++) {
-                    const double *zc = z + c * nd;
-                    double s = 0.0;
-                    for (size_t q = f->ptr[l]; q < f->ptr[l + 1]; q++) s += f->val[q] * zc[f->col[q]];
-                    out[c] = s;
-                }
-            }
+    if (nt > 1 && nr > RHS_BLOCK && openblas_get_num_threads() == 1) {
+        if (!m->factor_valid) return pd_error(ctx, PD_ERR_INVALID, "internal: solve without a valid factorization");
+        if (nt > (int)((nr + RHS_BLOCK - 1) / RHS_BLOCK)) nt = (int)((nr + RHS_BLOCK - 1) / RHS_BLOCK);
+        rc = solve_adjoint_blocks(m, ps, fs, n, g, nt, &t_solve, &t_recover, &worst);
+    } else {
+        double *b = pd_malloc(ctx, nd * RHS_BLOCK * sizeof *b), *z = pd_malloc(ctx, nd * RHS_BLOCK * sizeof *z);
+        if (!b || !z) rc = PD_ERR_NOMEM;
+        for (size_t r0 = 0; r0 < nr && rc == PD_OK; r0 += RHS_BLOCK) {
+            if ((rc = pd_check_interrupt(ctx)) != PD_OK) break; /* pd_context_set_interrupt: stop between blocks */
+            size_t nc = nr - r0 < RHS_BLOCK ? nr - r0 : RHS_BLOCK;
+            adjoint_rhs(g, nd, r0, nc, b);
+            double t0 = pd_slab_now(), berr = 0.0;
+            rc = pd_slab_solve_multi(m, b, nc, z, &berr);
+            t_solve += pd_slab_now() - t0;
+            if (berr > worst) worst = berr;
+            if (rc) break;
+            t0 = pd_slab_now();
+            adjoint_recover(ps, fs, n, nd, r0, nc, z, nt);
+            t_recover += pd_slab_now() - t0;
         }
-        t_recover += pd_slab_now() - t0;
+        pd_free(ctx, b);
+        pd_free(ctx, z);
     }
     for (size_t k = 0; k < n; k++) {
         ps[k]->n_rhs = nr;
@@ -266,8 +344,6 @@ static int solve_adjoint(pd_slab_model *m, pd_influence_plan *const *ps, const c
         ps[k]->t_recover += t_recover;
         if (worst > ps[k]->berr) ps[k]->berr = worst;
     }
-    pd_free(ctx, b);
-    pd_free(ctx, z);
     return rc;
 }
 

@@ -198,6 +198,19 @@ pd_status pd_slab_factorize_contact(pd_slab_model *m, const unsigned char *conta
  * CHOLMOD call, check the backward error (worst column returned in *berr),
  * refine once if needed. b (zeroed at fixed DOFs in place) and x: n_dof x ncol. */
 pd_status pd_slab_solve_multi(pd_slab_model *m, double *b, size_t ncol, double *x, double *berr);
+/* The solve of pd_slab_solve_multi (fixed DOFs zeroed in b, backward-error check, one refinement
+ * step) on a given CHOLMOD common and residual buffer r[n_dof * ncol], without touching the
+ * context: threads with a common each may solve on one factorized model at once (the values are
+ * those of pd_slab_solve_multi). Nonzero on failure, described in *fail; pd_slab_solve_report
+ * turns that into the error pd_slab_solve_multi would have recorded. */
+typedef struct {
+    const char *what;   /* the CHOLMOD call that failed, or NULL: the backward-error check failed */
+    int cholmod_status;
+    double berr;
+} pd_slab_solve_fail;
+int pd_slab_solve_core(const pd_slab_model *m, cholmod_common *c, double *b, size_t ncol, double *x, double *r,
+                       double *berr, pd_slab_solve_fail *fail);
+pd_status pd_slab_solve_report(pd_context *ctx, const pd_slab_solve_fail *fail);
 
 /* Nodal stress-recovery operator of node n: for component c (sx, sy, txy at
  * the BOTTOM), fills up to `cap` (dof, coefficient) pairs with sigma_c =

@@ -123,16 +123,86 @@ static double col_berr(size_t n, const double *r, const double *x, const double 
     return den > 0.0 ? rn / den : 0.0;
 }
 
-/* r = b - A x, all n x ncol column-major. */
-static int residual(pd_slab_model *m, cholmod_common *c, const double *b, double *x, double *r, size_t ncol)
+/* r = b - A x, all n x ncol column-major (0 when cholmod_sdmult failed). */
+static int residual(const pd_slab_model *m, cholmod_common *c, const double *b, double *x, double *r, size_t ncol)
 {
     size_t n = m->n_dof;
     memcpy(r, b, n * ncol * sizeof *r);
     cholmod_dense X = { n, ncol, n * ncol, n, x, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
     cholmod_dense R = { n, ncol, n * ncol, n, r, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
     double alpha[2] = { -1.0, 0.0 }, beta[2] = { 1.0, 0.0 };
-    if (!cholmod_sdmult(m->a, 0, alpha, beta, &X, &R, c)) return pd_slab_cholmod_fail(m->ctx, c, "cholmod_sdmult");
-    return PD_OK;
+    return cholmod_sdmult(m->a, 0, alpha, beta, &X, &R, c);
+}
+
+/* The solve with its check, touching neither the context nor the model (so that threads with
+ * their own CHOLMOD common may run it on one model side by side): 0 or the failure in *fail. */
+int pd_slab_solve_core(const pd_slab_model *m, cholmod_common *c, double *b, size_t ncol, double *x, double *r,
+                       double *berr, pd_slab_solve_fail *fail)
+{
+    size_t n = m->n_dof;
+    memset(fail, 0, sizeof *fail);
+    if (m->fixed)
+        for (size_t k = 0; k < ncol; k++)
+            for (size_t i = 0; i < n; i++)
+                if (m->fixed[i]) b[k * n + i] = 0.0;
+    cholmod_dense B = { n, ncol, n * ncol, n, b, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
+    cholmod_dense *X = cholmod_solve(CHOLMOD_A, m->l, &B, c);
+    if (!X) {
+        fail->what = "cholmod_solve";
+        fail->cholmod_status = c->status;
+        return 1;
+    }
+    memcpy(x, X->x, n * ncol * sizeof *x);
+    cholmod_free_dense(&X, c);
+    int ok = residual(m, c, b, x, r, ncol);
+    double worst = 0.0;
+    /* Backward error per column (Rigal & Gaches 1967, normwise):
+     * |r|_inf / (|A|_inf |x|_inf + |b|_inf). One step of iterative refinement
+     * when it exceeds 1e-13; fail above 1e-9. */
+    for (size_t k = 0; k < ncol && ok; k++) {
+        double e = col_berr(n, r + k * n, x + k * n, b + k * n, m->anorm_inf);
+        if (e > worst) worst = e;
+    }
+    if (ok && worst > 1e-13) {
+        cholmod_dense R = { n, ncol, n * ncol, n, r, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
+        cholmod_dense *D = cholmod_solve(CHOLMOD_A, m->l, &R, c);
+        if (!D) {
+            fail->what = "cholmod_solve (refinement)";
+            fail->cholmod_status = c->status;
+            return 1;
+        }
+        const double *dx = D->x;
+        for (size_t i = 0; i < n * ncol; i++) x[i] += dx[i];
+        cholmod_free_dense(&D, c);
+        ok = residual(m, c, b, x, r, ncol);
+        worst = 0.0;
+        for (size_t k = 0; k < ncol && ok; k++) {
+            double e = col_berr(n, r + k * n, x + k * n, b + k * n, m->anorm_inf);
+            if (e > worst) worst = e;
+        }
+    }
+    if (!ok) {
+        fail->what = "cholmod_sdmult";
+        fail->cholmod_status = c->status;
+        return 1;
+    }
+    if (berr) *berr = worst;
+    if (!(worst <= 1e-9)) {
+        fail->berr = worst;
+        return 1;
+    }
+    return 0;
+}
+
+pd_status pd_slab_solve_report(pd_context *ctx, const pd_slab_solve_fail *fail)
+{
+    if (fail->what) {
+        cholmod_common c;
+        c.status = fail->cholmod_status;
+        return pd_slab_cholmod_fail(ctx, &c, fail->what);
+    }
+    return pd_error(ctx, PD_ERR_NUMERIC, "solution check failed: backward error %.3g > 1e-9 after refinement",
+                    fail->berr);
 }
 
 pd_status pd_slab_solve_multi(pd_slab_model *m, double *b, size_t ncol, double *x, double *berr)
@@ -141,48 +211,12 @@ pd_status pd_slab_solve_multi(pd_slab_model *m, double *b, size_t ncol, double *
     if (!m->factor_valid) return pd_error(ctx, PD_ERR_INVALID, "internal: solve without a valid factorization");
     cholmod_common *c = pd_slab_cholmod(ctx);
     if (!c) return PD_ERR_NOMEM;
-    size_t n = m->n_dof;
-    if (m->fixed)
-        for (size_t k = 0; k < ncol; k++)
-            for (size_t i = 0; i < n; i++)
-                if (m->fixed[i]) b[k * n + i] = 0.0;
-    cholmod_dense B = { n, ncol, n * ncol, n, b, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
-    cholmod_dense *X = cholmod_solve(CHOLMOD_A, m->l, &B, c);
-    if (!X) return pd_slab_cholmod_fail(ctx, c, "cholmod_solve");
-    memcpy(x, X->x, n * ncol * sizeof *x);
-    cholmod_free_dense(&X, c);
-    double *r = pd_malloc(ctx, n * ncol * sizeof *r);
+    double *r = pd_malloc(ctx, m->n_dof * ncol * sizeof *r);
     if (!r) return PD_ERR_NOMEM;
-    int rc = residual(m, c, b, x, r, ncol);
+    pd_slab_solve_fail fail;
     double worst = 0.0;
-    /* Backward error per column (Rigal & Gaches 1967, normwise):
-     * |r|_inf / (|A|_inf |x|_inf + |b|_inf). One step of iterative refinement
-     * when it exceeds 1e-13; fail above 1e-9. */
-    for (size_t k = 0; k < ncol && rc == PD_OK; k++) {
-        double e = col_berr(n, r + k * n, x + k * n, b + k * n, m->anorm_inf);
-        if (e > worst) worst = e;
-    }
-    if (rc == PD_OK && worst > 1e-13) {
-        cholmod_dense R = { n, ncol, n * ncol, n, r, NULL, CHOLMOD_REAL, CHOLMOD_DOUBLE };
-        cholmod_dense *D = cholmod_solve(CHOLMOD_A, m->l, &R, c);
-        if (!D) rc = pd_slab_cholmod_fail(ctx, c, "cholmod_solve (refinement)");
-        else {
-            const double *dx = D->x;
-            for (size_t i = 0; i < n * ncol; i++) x[i] += dx[i];
-            cholmod_free_dense(&D, c);
-            rc = residual(m, c, b, x, r, ncol);
-            worst = 0.0;
-            for (size_t k = 0; k < ncol && rc == PD_OK; k++) {
-                double e = col_berr(n, r + k * n, x + k * n, b + k * n, m->anorm_inf);
-                if (e > worst) worst = e;
-            }
-        }
-    }
+    int bad = pd_slab_solve_core(m, c, b, ncol, x, r, &worst, &fail);
     pd_free(ctx, r);
-    if (rc) return rc;
-    if (berr) *berr = worst;
-    if (!(worst <= 1e-9))
-        return pd_error(ctx, PD_ERR_NUMERIC, "solution check failed: backward error %.3g > 1e-9 after refinement",
-                        worst);
-    return PD_OK;
+    if (berr && (!bad || !fail.what)) *berr = worst;
+    return bad ? pd_slab_solve_report(ctx, &fail) : PD_OK;
 }
