@@ -142,11 +142,12 @@ static int build_loads(pd_slab_model *m, pd_influence_plan *p, csr *f)
         ld.y_m = p->path_y[l / p->n_stations];
         ld.force_n = 1.0;
         f->ptr[l] = nz;
-        if (pd_slab_load_vector(m, &ld, scratch) <= 0.0) {
+        size_t d0 = 0, d1 = 0; /* the DOFs written: the rest of scratch stayed 0 */
+        if (pd_slab_load_vector_span(m, &ld, scratch, &d0, &d1) <= 0.0) {
             rc = pd_error(ctx, PD_ERR_RANGE, "load station at x = %g m, y = %g m is off the pavement", ld.x_m, ld.y_m);
             break;
         }
-        for (size_t i = 0; i < nd; i++) {
+        for (size_t i = d0; i < d1 && i < nd; i++) {
             if (scratch[i] == 0.0) continue;
             if (!(m->fixed && m->fixed[i])) {
                 if (nz == cap) {
@@ -226,24 +227,29 @@ static void adjoint_rhs(const csr *g, size_t nd, size_t r0, size_t nc, double *b
         for (size_t q = g->ptr[r0 + c]; q < g->ptr[r0 + c + 1]; q++) b[c * nd + (size_t)g->col[q]] += g->val[q];
 }
 
-/* Plan k's columns r0..r0+nc: I[l][r0 + c] = f_l . z_c (nt > 1: OpenMP threads over the loads;
- * the same sums in the same order either way). */
+/* Plan k's columns r0..r0+nc: I[l][r0 + c] = f_l . z_c, from z[nd][nc] (column-major) copied
+ * row-major into zt (the nc sums of a load then run side by side over contiguous memory; each
+ * sum adds the same products in the same order as a column-by-column loop, no contraction:
+ * the same values). nt > 1: OpenMP threads over the loads. */
 static void adjoint_recover(pd_influence_plan *const *ps, const csr *fs, size_t n, size_t nd, size_t r0, size_t nc,
-                            const double *z, int nt)
+                            const double *z, double *zt, int nt)
 {
+    for (size_t i = 0; i < nd; i++)
+        for (size_t c = 0; c < nc; c++) zt[i * nc + c] = z[c * nd + i];
     for (size_t k = 0; k < n; k++) {
         pd_influence_plan *p = ps[k];
         const csr *f = &fs[k];
         size_t nl = p->n_paths * p->n_stations, nr = p->nr;
 #pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
         for (size_t l = 0; l < nl; l++) {
-            double *out = p->data + l * nr + r0;
-            for (size_t c = 0; c < nc; c++) {
-                const double *zc = z + c * nd;
-                double s = 0.0;
-                for (size_t q = f->ptr[l]; q < f->ptr[l + 1]; q++) s += f->val[q] * zc[f->col[q]];
-                out[c] = s;
+            double acc[RHS_BLOCK];
+            for (size_t c = 0; c < nc; c++) acc[c] = 0.0;
+            for (size_t q = f->ptr[l]; q < f->ptr[l + 1]; q++) {
+                const double v = f->val[q], *row = zt + (size_t)f->col[q] * nc;
+                for (size_t c = 0; c < nc; c++) acc[c] += v * row[c];
             }
+            double *out = p->data + l * nr + r0;
+            for (size_t c = 0; c < nc; c++) out[c] = acc[c];
         }
     }
 }
@@ -281,7 +287,7 @@ static int solve_adjoint_blocks(pd_slab_model *m, pd_influence_plan *const *ps, 
             adjoint_rhs(g, nd, r0, nc, b);
             bad[i] = pd_slab_solve_core(m, &cc[i], b, nc, z, r, &berr, &fail[i]);
             double tc = pd_slab_now();
-            if (!bad[i]) adjoint_recover(ps, fs, n, nd, r0, nc, z, 1);
+            if (!bad[i]) adjoint_recover(ps, fs, n, nd, r0, nc, z, b, 1); /* b is free after the solve */
             tb[3 * i] = tc - ta;
             tb[3 * i + 1] = pd_slab_now() - tc;
             tb[3 * i + 2] = berr;
@@ -332,7 +338,7 @@ static int solve_adjoint(pd_slab_model *m, pd_influence_plan *const *ps, const c
             if (berr > worst) worst = berr;
             if (rc) break;
             t0 = pd_slab_now();
-            adjoint_recover(ps, fs, n, nd, r0, nc, z, nt);
+            adjoint_recover(ps, fs, n, nd, r0, nc, z, b, nt); /* b is free after the solve */
             t_recover += pd_slab_now() - t0;
         }
         pd_free(ctx, b);

@@ -6,11 +6,14 @@
 
 #include "slab_internal.h"
 
-static void scatter(const pd_slab_model *m, long e, const double fe[12], double *f)
+/* span[0..1]: the lowest and highest node written so far (NULL: not tracked) */
+static void scatter(const pd_slab_model *m, long e, const double fe[12], double *f, long *span)
 {
     for (int q = 0; q < 4; q++) {
         long n = m->elems[4 * e + q];
         for (int k = 0; k < 3; k++) f[3 * n + k] += fe[3 * q + k];
+        if (span && n < span[0]) span[0] = n;
+        if (span && n > span[1]) span[1] = n;
     }
 }
 
@@ -41,7 +44,23 @@ static void gauss_legendre(int n, double *x, double *w)
 #define CIRCLE_NR 16
 #define CIRCLE_NT 64
 
+static double load_vector(const pd_slab_model *m, const pd_slab_load *ld, double *f, long *span);
+
 double pd_slab_load_vector(const pd_slab_model *m, const pd_slab_load *ld, double *f)
+{
+    return load_vector(m, ld, f, NULL);
+}
+
+double pd_slab_load_vector_span(const pd_slab_model *m, const pd_slab_load *ld, double *f, size_t *d0, size_t *d1)
+{
+    long span[2] = { (long)m->n_nodes, -1 };
+    double area = load_vector(m, ld, f, span);
+    *d0 = span[1] >= 0 ? 3 * (size_t)span[0] : 0;
+    *d1 = span[1] >= 0 ? 3 * (size_t)span[1] + 3 : 0;
+    return area;
+}
+
+static double load_vector(const pd_slab_model *m, const pd_slab_load *ld, double *f, long *span)
 {
     double lx = m->col_x0[m->n_cols], ly = m->strip_y0[m->n_strips];
     if (ld->shape == PD_LOAD_RECT) {
@@ -66,7 +85,7 @@ double pd_slab_load_vector(const pd_slab_model *m, const pd_slab_load *ld, doubl
                     pd_slab_elem_geom(m, e, &xc, &yc, &ha, &hb);
                     pd_acm_pressure_load(&m->ref, ha, hb, (ex0 - xc) / ha, (ex1 - xc) / ha, (ey0 - yc) / hb,
                                          (ey1 - yc) / hb, p, fe);
-                    scatter(m, e, fe, f);
+                    scatter(m, e, fe, f, span);
                 }
         }
         return area;
@@ -94,7 +113,7 @@ double pd_slab_load_vector(const pd_slab_model *m, const pd_slab_load *ld, doubl
                 pd_slab_elem_geom(m, e, &xc, &yc, &ha, &hb);
                 pd_acm_shape(&m->ref, ha, hb, xi, eta, n);
                 for (int k = 0; k < 12; k++) n[k] *= p * wt;
-                scatter(m, e, n, f);
+                scatter(m, e, n, f, span);
             }
         }
     }

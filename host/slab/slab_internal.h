@@ -191,6 +191,8 @@ void pd_slab_elem_geom(const pd_slab_model *m, long e, double *xc, double *yc, d
  * the pavement, the force is kept: pressure = force / area on the pavement).
  * Adds into f[n_dof]. Returns the footprint's area on the pavement (m^2); 0 if none. */
 double pd_slab_load_vector(const pd_slab_model *m, const pd_slab_load *ld, double *f);
+/* The same, and the DOFs it wrote lie in [*d0, *d1) (both 0 when none). */
+double pd_slab_load_vector_span(const pd_slab_model *m, const pd_slab_load *ld, double *f, size_t *d0, size_t *d1);
 
 /* Factorize for a contact state (NULL = full contact). */
 pd_status pd_slab_factorize_contact(pd_slab_model *m, const unsigned char *contact);
