@@ -5,6 +5,18 @@
 #include "pavedyn/damage.h"
 #include "pd_internal.h"
 
+/* One condition's static stress and standard-axle reference on the model at one numeric
+ * factorization (pd_damage_plan_set_condition reuses it when the model has not changed since). */
+#define PD_DAMAGE_COND_CACHE 8
+typedef struct pd_damage_cond_entry {
+    int used;
+    unsigned tick;           /* last use (the least recently used entry is replaced) */
+    pd_damage_condition c;
+    size_t numeric;          /* the model's numeric factorization count it was solved at */
+    double *s0;              /* [14 P]: s0b, s0t, s0b_aos, s0t_aos (3P each), s0pb, s0pt (P each) */
+    double s0_max, std_damage, std_peak;
+} pd_damage_cond_entry;
+
 struct pd_damage_plan {
     pd_context *ctx;
     pd_damage_options opt;
@@ -40,6 +52,9 @@ struct pd_damage_plan {
     pd_slab_model *model;
     size_t n_influence_builds;
     size_t model_numeric;  /* the model's numeric factorization count when the influence was built */
+    /* conditions already solved on the model as it stands (plan_update.c, set_condition) */
+    pd_damage_cond_entry *cond_cache; /* [PD_DAMAGE_COND_CACHE] */
+    unsigned cond_tick;
 };
 
 /* plan.c pieces that pd_damage_plan_refresh / _set_condition re-run (buffers reused when present) */

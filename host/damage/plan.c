@@ -94,6 +94,9 @@ void pd_damage_plan_destroy(pd_damage_plan *p)
     pd_free(ctx, p->s0t_aos);
     pd_free(ctx, p->s0pb);
     pd_free(ctx, p->s0pt);
+    if (p->cond_cache)
+        for (int k = 0; k < PD_DAMAGE_COND_CACHE; k++) pd_free(ctx, p->cond_cache[k].s0);
+    pd_free(ctx, p->cond_cache);
     pd_free(ctx, p);
 }
 

@@ -11,7 +11,12 @@
  * functions (the response to a unit load) do not depend on the environmental condition (thermal
  * gradient (4.7b), moisture warping (4.19), self-weight), which enters the histories only as the
  * static stress S0 (4.32, docs/damage.md). Switching the condition re-solves S0 (one static
- * solve on the existing factor) and the standard axle's damage, nothing else.
+ * solve on the existing factor) and the standard axle's damage, nothing else. The plan keeps the
+ * last PD_DAMAGE_COND_CACHE conditions it solved, each with the model's numeric factorization
+ * count: a condition set again on an unchanged model (the life loop's seasons repeat their day and
+ * night conditions every year) copies the stored S0 and standard axle back instead of solving
+ * again: the same values bit for bit (the same solve on the same factor gave them). Only solves
+ * that left the model's factorization as it was are stored (a tensionless foundation refactorizes).
  */
 #include <math.h>
 #include <string.h>
@@ -36,12 +41,58 @@ pd_status pd_damage_plan_refresh(pd_damage_plan *p)
     return rc;
 }
 
+static int same_condition(const pd_damage_condition *a, const pd_damage_condition *b)
+{
+    return a->gradient_k_per_m == b->gradient_k_per_m && a->warping == b->warping && a->self_weight == b->self_weight;
+}
+
+/* the plan's condition arrays <-> a cache entry (to = 1: into the entry) */
+static void cond_copy(pd_damage_plan *p, pd_damage_cond_entry *e, int to)
+{
+    size_t P = p->P;
+    double *arr[6] = { p->s0b, p->s0t, p->s0b_aos, p->s0t_aos, p->s0pb, p->s0pt };
+    size_t len[6] = { 3 * P, 3 * P, 3 * P, 3 * P, P, P }, off = 0;
+    for (int k = 0; k < 6; k++) {
+        if (to) memcpy(e->s0 + off, arr[k], len[k] * sizeof(double));
+        else memcpy(arr[k], e->s0 + off, len[k] * sizeof(double));
+        off += len[k];
+    }
+    if (to) {
+        e->s0_max = p->s0_max;
+        e->std_damage = p->std_damage;
+        e->std_peak = p->std_peak;
+    } else {
+        p->s0_max = e->s0_max;
+        p->std_damage = e->std_damage;
+        p->std_peak = e->std_peak;
+    }
+}
+
 pd_status pd_damage_plan_set_condition(pd_damage_plan *p, const pd_damage_condition *c)
 {
     if (!p || !c || !p->model)
         return pd_error(p ? p->ctx : NULL, PD_ERR_INVALID, "pd_damage_plan_set_condition: NULL argument");
     if (!isfinite(c->gradient_k_per_m))
         return pd_error(p->ctx, PD_ERR_INVALID, "damage: the condition's gradient must be finite");
+    size_t numeric = 0;
+    pd_slab_model_factor_counts(p->model, &numeric, NULL);
+    if (!p->cond_cache) {
+        p->cond_cache = pd_calloc(p->ctx, PD_DAMAGE_COND_CACHE, sizeof *p->cond_cache);
+        if (!p->cond_cache) return PD_ERR_NOMEM;
+    }
+    pd_damage_cond_entry *hit = NULL, *lru = &p->cond_cache[0];
+    for (int k = 0; k < PD_DAMAGE_COND_CACHE; k++) {
+        pd_damage_cond_entry *e = &p->cond_cache[k];
+        if (e->used && e->numeric == numeric && same_condition(&e->c, c)) hit = e;
+        if (!e->used || (lru->used && e->tick < lru->tick)) lru = e;
+    }
+    /* the influence built on this very factorization (refresh done): the stored values stand */
+    if (hit && p->model_numeric == numeric) {
+        p->opt.condition = *c;
+        cond_copy(p, hit, 0);
+        hit->tick = ++p->cond_tick;
+        return PD_OK;
+    }
     pd_damage_condition old = p->opt.condition;
     p->opt.condition = *c;
     int rc = pd_damage_condition_stress(p->model, p);
@@ -50,6 +101,18 @@ pd_status pd_damage_plan_set_condition(pd_damage_plan *p, const pd_damage_condit
         /* keep the plan consistent: back to the old condition */
         p->opt.condition = old;
         if (pd_damage_condition_stress(p->model, p) == PD_OK) pd_damage_standard_axle(p);
+        return rc;
+    }
+    size_t after = 0;
+    pd_slab_model_factor_counts(p->model, &after, NULL);
+    if (after == numeric && p->model_numeric == numeric) {
+        if (!lru->s0) lru->s0 = pd_malloc(p->ctx, 14 * p->P * sizeof(double));
+        if (!lru->s0) return PD_ERR_NOMEM;
+        lru->used = 1;
+        lru->c = *c;
+        lru->numeric = numeric;
+        lru->tick = ++p->cond_tick;
+        cond_copy(p, lru, 1);
     }
     return rc;
 }

@@ -15,6 +15,9 @@
  *  - set_condition (night gradient -20 K/m, no warping) == a fresh plan with that condition
  *    (same checks), without recomputing the influence functions: pd_damage_plan_influence_builds
  *    unchanged and no numeric factorization of the model; switching back reproduces the day plan;
+ *  - the condition cache: night set again on the unchanged model reproduces the night plan bit for
+ *    bit; after a second model update and refresh, night equals a fresh night plan on the updated
+ *    model (1e-12; caught: the cache keyed without the model's factorization count);
  *  - the wander offsets' influence plans are made together (shared adjoint solves): the history at
  *    grid offset o_j equals that of a one-offset plan on a pavement with the wheel paths moved by
  *    o_j (its own influence plan), 1e-12;
@@ -290,6 +293,32 @@ int main(void)
     pd_test_status(pd_damage_plan_set_condition(p, &o.condition), PD_OK, "set_condition back to day");
     pd_test_status(exec(p, &back), PD_OK, "execute day again");
     compare(&back, &fresh, 1e-12, "back to the day condition == fresh day plan");
+
+    /* the plan's condition cache (plan_update.c): night again on the unchanged model is the stored
+     * solve, bit for bit, without a solve; after a model update and refresh the stored night is
+     * not reused: the night condition then equals a fresh night plan on the updated model */
+    run again = { 0 }, night2 = { 0 }, night2_fresh = { 0 };
+    pd_test_status(pd_damage_plan_set_condition(p, &cn), PD_OK, "set_condition night again");
+    pd_test_status(exec(p, &again), PD_OK, "execute night again");
+    compare(&again, &night, 0.0, "night again == night (bitwise)");
+    for (size_t e = 0; e < si.n_elements; e++)
+        if (es[e] == 0.8) es[e] = 0.6; /* the fatigued elements soften further */
+    pd_test_status(pd_slab_model_update(m, &u), PD_OK, "second model update");
+    pd_test_status(pd_damage_plan_refresh(p), PD_OK, "second refresh");
+    pd_test_status(pd_damage_plan_set_condition(p, &cn), PD_OK, "set_condition night on the updated model");
+    pd_test_status(exec(p, &night2), PD_OK, "execute night, updated model");
+    pd_damage_plan *fn2 = NULL;
+    pd_test_status(pd_damage_plan_create(m, &on, &fn2), PD_OK, "fresh night plan, updated model");
+    if (fn2) {
+        pd_test_status(exec(fn2, &night2_fresh), PD_OK, "execute fresh night, updated model");
+        compare(&night2, &night2_fresh, 1e-12, "night after the second update == fresh night plan");
+        double d = rel_diff(night2.bot, night.bot, night.K * night.P * 3);
+        pd_test_check(d > 1e-6, "the second update changed the night history (%.3g)", d);
+    }
+    run_free(&again);
+    run_free(&night2);
+    run_free(&night2_fresh);
+    pd_damage_plan_destroy(fn2);
 
     run_free(&before);
     run_free(&refreshed);
