@@ -68,7 +68,7 @@ m tire_force_sign kernels/vehicle_step.h \
   'PD_VEH_LANES qf[k][l] += f[l] * par[(jt + k) * ps + l];' \
   'PD_VEH_LANES qf[k][l] -= f[l] * par[(jt + k) * ps + l];' "$VEH"
 m leaf_law_beta_factor kernels/vehicle_leaf.h \
-  'exp(-fabs(dd) * inv_beta)' 'exp(-2.0 * fabs(dd) * inv_beta)' "$VEH"
+  'pd_exp(-fabs(d - d_prev) * inv_beta)' 'pd_exp(-2.0 * fabs(d - d_prev) * inv_beta)' "$VEH"
 m plate_twist_stiffness_factor host/slab/element.c \
   'mat->c[2][2] = ex / (2.0 * (1.0 + mux));' 'mat->c[2][2] = ex / (2.4 * (1.0 + mux));' 'slab_'
 m philox_rounds_9 kernels/pd_rng.h \
