@@ -16,7 +16,7 @@
  */
 #include "pd_batch_variants.h"
 #if defined(PD_BV_CL_BLOCK)
-#define PD_VEH_WB 16 /* PD_OPENCL_BLOCK_LANES of include/pavedyn/batch.h (must agree) */
+#define PD_VEH_WB 32 /* PD_OPENCL_BLOCK_LANES of include/pavedyn/batch.h (must agree) */
 #endif
 #include "pd_kernel_defs.h"
 #pragma OPENCL FP_CONTRACT OFF

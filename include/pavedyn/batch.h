@@ -50,7 +50,7 @@ typedef struct pd_backend_config {
 #define PD_OPENCL_FORM_AUTO 0
 #define PD_OPENCL_FORM_BLOCK 1 /* one work-item integrates a block of PD_OPENCL_BLOCK_LANES lanes */
 #define PD_OPENCL_FORM_LANE 2  /* one work-item per lane */
-#define PD_OPENCL_BLOCK_LANES 16
+#define PD_OPENCL_BLOCK_LANES 32
 
 void pd_backend_config_default(pd_backend_config *cfg);
 
