@@ -452,6 +452,26 @@ static void superpose(const double *restrict G, const double *restrict fr, size_
         }
 }
 
+/* Running peak of point i: pk[i] = max(pk[i], s) and ks[i] = the step kk of that peak; loaded once,
+ * stored unconditionally (blends, not masked stores: those are slow on some x86 cores). */
+static inline void track_peak(double *restrict pk, double *restrict ks, size_t i, double s, double kk)
+{
+    const double p0 = pk[i], k0 = ks[i];
+    const int nw = s > p0;
+    ks[i] = nw ? kk : k0;
+    pk[i] = nw ? s : p0;
+}
+
+/* Major principal stress (4.12) on the bottom (s1b) and top (s1t) of a point whose top components
+ * are the exact negatives of the bottom ones (xb, yb, zb): see row_kernel's s0_antisym branch. */
+static inline void principal_antisym(double xb, double yb, double zb, double *s1b, double *s1t)
+{
+    double db = 0.5 * (xb - yb), mb = 0.5 * (xb + yb);
+    double sq = sqrt(db * db + zb * zb);
+    *s1b = mb + sq;
+    *s1t = sq - mb;
+}
+
 /* The kernel for one row at step k: responses (superpose, into an L1 buffer), principal stresses
  * (4.12) on both surfaces, running peaks with their steps, rainflow history. */
 static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r, size_t k, size_t K, size_t C,
@@ -480,32 +500,20 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
             if (rainflow) {
 #pragma omp simd
                 for (size_t i = seg[a]; i < seg[a + 1]; i++) {
-                    double xb = bx[i] + ox[i], yb = by[i] + oy[i], zb = bt[i] + oz[i];
-                    double db = 0.5 * (xb - yb), mb = 0.5 * (xb + yb);
-                    double sq = sqrt(db * db + zb * zb);
-                    double s1b = mb + sq, s1t = sq - mb;
-                    const double pb = pkb[i], pt = pkt[i], qb = kb[i], qt = kt[i];
-                    const int nbk = s1b > pb, ntk = s1t > pt;
-                    kb[i] = nbk ? kk : qb;
-                    kt[i] = ntk ? kk : qt;
-                    pkb[i] = nbk ? s1b : pb;
-                    pkt[i] = ntk ? s1t : pt;
+                    double s1b, s1t;
+                    principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
+                    track_peak(pkb, kb, i, s1b, kk);
+                    track_peak(pkt, kt, i, s1t, kk);
                     sv[i] = s1b;
                     sv[P + i] = s1t;
                 }
             } else { /* peaks: no history to keep */
 #pragma omp simd
                 for (size_t i = seg[a]; i < seg[a + 1]; i++) {
-                    double xb = bx[i] + ox[i], yb = by[i] + oy[i], zb = bt[i] + oz[i];
-                    double db = 0.5 * (xb - yb), mb = 0.5 * (xb + yb);
-                    double sq = sqrt(db * db + zb * zb);
-                    double s1b = mb + sq, s1t = sq - mb;
-                    const double pb = pkb[i], pt = pkt[i], qb = kb[i], qt = kt[i];
-                    const int nbk = s1b > pb, ntk = s1t > pt;
-                    kb[i] = nbk ? kk : qb;
-                    kt[i] = ntk ? kk : qt;
-                    pkb[i] = nbk ? s1b : pb;
-                    pkt[i] = ntk ? s1t : pt;
+                    double s1b, s1t;
+                    principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
+                    track_peak(pkb, kb, i, s1b, kk);
+                    track_peak(pkt, kt, i, s1t, kk);
                 }
             }
         }
@@ -521,14 +529,8 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
             double db = 0.5 * (xb - yb), dt = 0.5 * (xt - yt);
             double s1b = 0.5 * (xb + yb) + sqrt(db * db + zb * zb);
             double s1t = 0.5 * (xt + yt) + sqrt(dt * dt + zt * zt);
-            /* loaded once, stored unconditionally (blends, not masked stores: those are slow on some
-             * x86 cores) */
-            const double pb = pkb[i], pt = pkt[i], qb = kb[i], qt = kt[i];
-            const int nbk = s1b > pb, ntk = s1t > pt;
-            kb[i] = nbk ? kk : qb;
-            kt[i] = ntk ? kk : qt;
-            pkb[i] = nbk ? s1b : pb;
-            pkt[i] = ntk ? s1t : pt;
+            track_peak(pkb, kb, i, s1b, kk);
+            track_peak(pkt, kt, i, s1t, kk);
             sv[i] = s1b;
             sv[P + i] = s1t;
         }
