@@ -28,10 +28,14 @@
 #include <omp.h>
 #endif
 
-#define DMG_CHUNK 32 /* histories per pd_damage_execute call of a worker: 64 measured 1.92 -> 1.66 ms
-                      * per realization against 16 (row building amortized); 32 keeps enough chunks
-                      * per vehicle type for two threads in 64-realization batches. Results do not
-                      * depend on it (batch_damage_run checks bitwise independence of chunking). */
+#define DMG_CHUNK 32 /* at most this many histories per pd_damage_execute call of a worker: 64 measured
+                      * 1.92 -> 1.66 ms per realization against 16 (row building amortized). A batch's
+                      * groups are cut into pieces of at most DMG_CHUNK, and smaller ones (DMG_CHUNK_MIN
+                      * at least) when the batch would otherwise give fewer than 2 pieces per thread:
+                      * the groups of a 64-realization batch (three types of ~20) were one chunk each,
+                      * so one thread did two thirds of the work. Results do not depend on the pieces
+                      * (batch_damage_run checks bitwise independence of chunking). */
+#define DMG_CHUNK_MIN 8
 
 typedef struct {
     pd_damage_accum *acc;
@@ -55,6 +59,8 @@ struct pd_fleet_damage {
     unsigned char *warm;      /* [types * threads]: workspace already used with this type */
     /* batch buffers, capacity cap histories */
     size_t cap;
+    size_t goff[PD_STUDY_MAX_VEHICLES], gm[PD_STUDY_MAX_VEHICLES]; /* each type's group: [goff, goff + gm) */
+    size_t *chunk;            /* [3 * cap]: the batch's pieces (type, j0, j1) */
     uint32_t *pos;            /* group member -> batch position */
     const double **fptr;      /* [cap] station forces of each member */
     double *static_n;         /* [cap * PD_MAX_AXLES] */
@@ -101,7 +107,7 @@ void pd_fleet_damage_destroy(pd_fleet_damage *d)
     pd_free(ctx, d->warm);
     pd_damage_plan_destroy(d->plan);
     pd_free(ctx, d->sample.forces);
-    void *bufs[] = { d->pos,    d->fptr,    d->static_n,  d->wander, d->gres,     d->gpoint,
+    void *bufs[] = { d->chunk, d->pos,    d->fptr,    d->static_n,  d->wander, d->gres,     d->gpoint,
                      d->gpoint_s, d->r_dpp, d->r_dpp_s,   d->r_total, d->r_point, d->r_point_s,
                      d->r_region, d->r_region_s, d->r_peak, d->r_crit };
     for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++) pd_free(ctx, bufs[k]);
@@ -149,6 +155,7 @@ static int grow(pd_fleet_damage *d, size_t n)
         (ptr) = q_;                                                        \
     } while (0)
     GROW(d->pos, n);
+    GROW(d->chunk, 3 * n);
     GROW(d->fptr, n);
     GROW(d->static_n, n * PD_MAX_AXLES);
     GROW(d->wander, n);
@@ -288,21 +295,40 @@ static int run_chunk(pd_fleet_damage *d, int type, size_t j0, size_t j1, int wor
     fill_batch(d, type, &b);
     b.n = j1 - j0;
     b.forces_n = d->fptr + j0;
-    b.static_n = d->static_n + j0 * (size_t)t->naxles;
+    b.static_n = d->static_n + d->goff[type] * PD_MAX_AXLES + (j0 - d->goff[type]) * (size_t)t->naxles;
     b.wander_m = d->wander + j0;
     return pd_damage_execute(d->plan, d->ws[worker], &b, d->gres + j0, d->gpoint + j0 * d->P, d->gpoint_s + j0 * d->P,
                              NULL);
 }
 
-static int run_group(pd_fleet_damage *d, int type, size_t m)
+/* Every group of the batch, in pieces (type, j0, j1) run by the worker threads together (one
+ * parallel loop over the pieces of all types: a batch of few histories per type still keeps every
+ * thread busy). Pieces: at most DMG_CHUNK histories, fewer when the batch has fewer than 2 pieces
+ * per thread, each group cut into pieces of nearly equal size. */
+static int run_groups(pd_fleet_damage *d)
 {
-    size_t nchunk = (m + DMG_CHUNK - 1) / DMG_CHUNK;
+    size_t total = 0, npc = 0;
+    for (int v = 0; v < d->ntypes; v++) total += d->gm[v];
+    if (!total) return PD_OK;
+    size_t want = 2 * (size_t)d->threads, c = (total + want - 1) / want;
+    if (c > DMG_CHUNK) c = DMG_CHUNK;
+    if (c < DMG_CHUNK_MIN) c = DMG_CHUNK_MIN;
+    for (int v = 0; v < d->ntypes; v++) {
+        size_t m = d->gm[v];
+        if (!m) continue;
+        size_t pieces = (m + c - 1) / c;
+        for (size_t q = 0; q < pieces; q++) {
+            d->chunk[3 * npc] = (size_t)v;
+            d->chunk[3 * npc + 1] = d->goff[v] + q * m / pieces;
+            d->chunk[3 * npc + 2] = d->goff[v] + (q + 1) * m / pieces;
+            npc++;
+        }
+    }
     int threads = d->threads;
-    if ((size_t)threads > nchunk) threads = (int)nchunk;
+    if ((size_t)threads > npc) threads = (int)npc;
     if (threads <= 1) {
-        for (size_t c = 0; c < nchunk; c++) {
-            size_t j0 = c * DMG_CHUNK, j1 = j0 + DMG_CHUNK < m ? j0 + DMG_CHUNK : m;
-            int rc = run_chunk(d, type, j0, j1, 0);
+        for (size_t k = 0; k < npc; k++) {
+            int rc = run_chunk(d, (int)d->chunk[3 * k], d->chunk[3 * k + 1], d->chunk[3 * k + 2], 0);
             if (rc) return rc;
         }
         return PD_OK;
@@ -310,12 +336,15 @@ static int run_group(pd_fleet_damage *d, int type, size_t m)
     /* A workspace allocates on its first use with a vehicle type (pd_damage_execute); that first
      * use runs here, on this thread, with the group's first history (its row is recomputed,
      * bitwise the same, by the parallel pass). */
-    for (int w = 0; w < threads; w++) {
-        unsigned char *warm = &d->warm[(size_t)type * (size_t)d->threads + (size_t)w];
-        if (*warm) continue;
-        int rc = run_chunk(d, type, 0, 1, w);
-        if (rc) return rc;
-        *warm = 1;
+    for (int v = 0; v < d->ntypes; v++) {
+        if (!d->gm[v]) continue;
+        for (int w = 0; w < threads; w++) {
+            unsigned char *warm = &d->warm[(size_t)v * (size_t)d->threads + (size_t)w];
+            if (*warm) continue;
+            int rc = run_chunk(d, v, d->goff[v], d->goff[v] + 1, w);
+            if (rc) return rc;
+            *warm = 1;
+        }
     }
     long bad = -1;
     /* one BLAS thread per worker: the workers are the parallelism (as pd_fleet_run does) */
@@ -329,20 +358,19 @@ static int run_group(pd_fleet_damage *d, int type, size_t m)
         int w = 0;
 #endif
 #pragma omp for schedule(dynamic, 1)
-        for (size_t c = 0; c < nchunk; c++) {
-            size_t j0 = c * DMG_CHUNK, j1 = j0 + DMG_CHUNK < m ? j0 + DMG_CHUNK : m;
-            if (run_chunk(d, type, j0, j1, w)) {
+        for (size_t k = 0; k < npc; k++) {
+            if (run_chunk(d, (int)d->chunk[3 * k], d->chunk[3 * k + 1], d->chunk[3 * k + 2], w)) {
 #pragma omp critical(pd_fleet_damage_fail)
-                if (bad < 0 || (long)c < bad) bad = (long)c;
+                if (bad < 0 || (long)k < bad) bad = (long)k;
             }
         }
     }
     if (blas_threads > 1) openblas_set_num_threads(blas_threads);
     if (bad >= 0) {
-        /* rerun the lowest failing chunk alone: its status and message, written by one thread */
-        size_t j0 = (size_t)bad * DMG_CHUNK, j1 = j0 + DMG_CHUNK < m ? j0 + DMG_CHUNK : m;
-        int rc = run_chunk(d, type, j0, j1, 0);
-        return rc ? rc : pd_error(d->ctx, PD_ERR_BACKEND, "damage stage: chunk %ld failed in a worker thread", bad);
+        /* rerun the lowest failing piece alone: its status and message, written by one thread */
+        size_t k = (size_t)bad;
+        int rc = run_chunk(d, (int)d->chunk[3 * k], d->chunk[3 * k + 1], d->chunk[3 * k + 2], 0);
+        return rc ? rc : pd_error(d->ctx, PD_ERR_BACKEND, "damage stage: piece %ld failed in a worker thread", bad);
     }
     return PD_OK;
 }
@@ -354,27 +382,31 @@ static int run_group(pd_fleet_damage *d, int type, size_t m)
  * and call), so G is built once for 2-3 times more rows. Nothing else depends on the order: a
  * history's results do not depend on the other histories of its call, the accumulators' sums are
  * exact, the histogram counts and the sample's total order neither. */
-static void sort_by_wander(pd_fleet_damage *d, size_t na, size_t m)
+static void sort_by_wander(pd_fleet_damage *d, int type)
 {
+    const size_t na = (size_t)d->t[type].naxles, m = d->gm[type], o = d->goff[type];
+    double *wander = d->wander + o, *static_n = d->static_n + o * PD_MAX_AXLES;
+    uint32_t *pos = d->pos + o;
+    const double **fptr = d->fptr + o;
     for (size_t j = 1; j < m; j++) {
-        double wj = d->wander[j];
-        if (!(wj < d->wander[j - 1])) continue;
-        uint32_t pj = d->pos[j];
-        const double *fj = d->fptr[j];
+        double wj = wander[j];
+        if (!(wj < wander[j - 1])) continue;
+        uint32_t pj = pos[j];
+        const double *fj = fptr[j];
         double sj[PD_MAX_AXLES];
-        memcpy(sj, d->static_n + j * na, na * sizeof *sj);
+        memcpy(sj, static_n + j * na, na * sizeof *sj);
         size_t q = j;
-        while (q > 0 && wj < d->wander[q - 1]) {
-            d->wander[q] = d->wander[q - 1];
-            d->pos[q] = d->pos[q - 1];
-            d->fptr[q] = d->fptr[q - 1];
-            memcpy(d->static_n + q * na, d->static_n + (q - 1) * na, na * sizeof *sj);
+        while (q > 0 && wj < wander[q - 1]) {
+            wander[q] = wander[q - 1];
+            pos[q] = pos[q - 1];
+            fptr[q] = fptr[q - 1];
+            memcpy(static_n + q * na, static_n + (q - 1) * na, na * sizeof *sj);
             q--;
         }
-        d->wander[q] = wj;
-        d->pos[q] = pj;
-        d->fptr[q] = fj;
-        memcpy(d->static_n + q * na, sj, na * sizeof *sj);
+        wander[q] = wj;
+        pos[q] = pj;
+        fptr[q] = fj;
+        memcpy(static_n + q * na, sj, na * sizeof *sj);
     }
 }
 
@@ -414,9 +446,12 @@ pd_status pd_fleet_damage_add(pd_fleet_damage *d, const pd_realization_result *r
         for (size_t k = 0; k < P; k++) d->r_point[p * P + k] = d->r_point_s[p * P + k] = NAN;
         for (size_t k = 0; k < R; k++) d->r_region[p * R + k] = d->r_region_s[p * R + k] = NAN;
     }
+    /* each type's converged members, the groups one after the other, sorted by wander offset */
+    size_t off = 0;
     for (int v = 0; v < d->ntypes; v++) {
         type_acc *t = &d->t[v];
         size_t m = 0;
+        d->goff[v] = off;
         for (size_t p = 0; p < n; p++) {
             const pd_realization_result *r = &res[p];
             if (r->vehicle != v) continue;
@@ -427,18 +462,26 @@ pd_status pd_fleet_damage_add(pd_fleet_damage *d, const pd_realization_result *r
             if (!r->forces_n || r->naxles != t->naxles)
                 return pd_error(d->ctx, PD_ERR_INVALID, "realization %u: no station forces / %d axles (type has %d)",
                                 r->index, r->naxles, t->naxles);
-            d->pos[m] = (uint32_t)p;
-            d->fptr[m] = r->forces_n;
-            for (int a = 0; a < t->naxles; a++) d->static_n[m * (size_t)t->naxles + (size_t)a] = r->static_n[a];
-            d->wander[m] = par[p].value[PD_PARAM_WANDER];
+            size_t q = off + m;
+            d->pos[q] = (uint32_t)p;
+            d->fptr[q] = r->forces_n;
+            for (int a = 0; a < t->naxles; a++)
+                d->static_n[off * PD_MAX_AXLES + m * (size_t)t->naxles + (size_t)a] = r->static_n[a];
+            d->wander[q] = par[p].value[PD_PARAM_WANDER];
             m++;
         }
+        d->gm[v] = m;
+        off += m;
+        if (m) sort_by_wander(d, v);
+    }
+    rc = run_groups(d);
+    if (rc) return rc;
+    for (int v = 0; v < d->ntypes; v++) {
+        type_acc *t = &d->t[v];
+        size_t m = d->gm[v], o = d->goff[v];
         if (m == 0) continue;
-        sort_by_wander(d, (size_t)t->naxles, m);
-        rc = run_group(d, v, m);
-        if (rc) return rc;
         /* rows (batch order) and accumulation in group order (exact sums: any order gives the same bits), on this thread */
-        for (size_t j = 0; j < m; j++) {
+        for (size_t j = o; j < o + m; j++) {
             size_t p = d->pos[j];
             const pd_damage_result *g = &d->gres[j];
             d->r_dpp[p] = g->dynamic.damage_per_pass;
@@ -466,7 +509,7 @@ pd_status pd_fleet_damage_add(pd_fleet_damage *d, const pd_realization_result *r
         fill_batch(d, v, &fb);
         /* with forces: the flop count covers the dynamic slab passes too (NULL forces = static
          * row only, which undercounted the stage 5x in `pavedyn bench`) */
-        fb.forces_n = d->fptr;
+        fb.forces_n = d->fptr + o;
         d->cost.flops += (double)m * pd_damage_flops_per_history(d->plan, &fb);
     }
     d->cost.seconds += now_s() - t0;
