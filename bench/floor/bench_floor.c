@@ -56,6 +56,13 @@ static double cpu_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+static double process_cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static double wall_s(void)
 {
     struct timespec t;
@@ -632,15 +639,16 @@ static int cmd_host(size_t N)
         const pd_realization_result *res = NULL;
         const pd_realization *par = NULL;
         pd_fleet_run(fl, 0, N < 16 ? N : 16, &res, &par); /* warm-up */
-        double w0 = wall_s();
+        double w0 = wall_s(), p0 = process_cpu_s();
         if (pd_fleet_run(fl, 0, N, &res, &par)) return 1;
-        double w = wall_s() - w0;
+        double w = wall_s() - w0, pc = process_cpu_s() - p0;
         pd_fleet_run_stats rs;
         pd_fleet_last_run(fl, &rs);
-        printf("pd_fleet_run, %d thread(s), %zu realizations: wall %.3f s, kernel %.3f s (CPU %.3f s): "
-               "%.3f ms wall per realization, host side (draws, roads, packing, recording) %.1f %% of the wall\n",
-               threads, N, w, rs.seconds_kernel, rs.cpu_seconds_kernel, 1e3 * w / (double)N,
-               100.0 * (w - rs.seconds_kernel) / w);
+        printf("pd_fleet_run, %d thread(s), %zu realizations: wall %.3f s, process CPU %.3f s, kernel CPU %.3f s: "
+               "per realization %.3f ms CPU, of which kernel %.3f ms and host side (draws, roads, packing, "
+               "recording, OpenMP) %.3f ms (%.1f %%)\n",
+               threads, N, w, pc, rs.cpu_seconds_kernel, 1e3 * pc / (double)N, 1e3 * rs.cpu_seconds_kernel / (double)N,
+               1e3 * (pc - rs.cpu_seconds_kernel) / (double)N, 100.0 * (pc - rs.cpu_seconds_kernel) / pc);
         pd_fleet_destroy(fl);
         pd_backend_destroy(be);
     }
