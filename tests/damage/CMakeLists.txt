@@ -10,3 +10,6 @@ pd_add_script_test(NAME damage_cli SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/test_dama
 pd_add_test(NAME damage_convergence SOURCES test_damage_convergence.c LABELS validation damage TIMEOUT 300)
 # issue 10: a plan follows its updated model (refresh, set_condition) == fresh plans
 pd_add_test(NAME damage_update SOURCES test_damage_update.c LABELS validation damage TIMEOUT 300)
+# damage per pass in the FE mesh (6 / 4 / 3 in, Richardson; docs/validation.md "Mesh convergence of
+# the damage per pass"): label slow (builds three plans, the 3 in one on 53k DOF)
+pd_add_test(NAME damage_mesh SOURCES test_damage_mesh.c LABELS validation damage slow TIMEOUT 900)
