@@ -14,7 +14,7 @@
  * stress (all three meshes share the wheel-path node lines y = 24 in and 96 in; the finer meshes
  * add points along x between the coarse ones, so the maximum is also taken over the points
  * common to all three: x a multiple of 12 in for 6/4/3 in), and the damage at the coarse mesh's
- * critical point (the same x, y on every mesh). Richardson extrapolation f = f0 + C h^p with the
+ * most damaged common point (the same x, y on every mesh; printed, not checked). Richardson extrapolation f = f0 + C h^p with the
  * observed order p from the three meshes (ratios 1.5 and 1.33 are not equal: p by bisection).
  *
  * Checked (a convergence check of the discretization, not a comparison with an outside value),
@@ -34,8 +34,7 @@
  * - the peak stress at h within 2.5 % of the h/2 one (measured 1.53 % dynamic, 1.18 % static), and
  *   the static peak stress in the asymptotic range with a Richardson error <= 2.5 % (p 1.86, 1.64 %).
  * Mutations tried: h = 12 in (`damage_mesh 12`, a mesh twice as coarse): fails (order not defined,
- * the damage is not monotone in h); nodal stress from one element instead of the average over the
- * node's elements (stress.c): see docs/validation.md. Argument: h in inches (default 6).
+ * the damage is not monotone in h). Argument: h in inches (default 6).
  */
 #include <math.h>
 #include <stdio.h>
