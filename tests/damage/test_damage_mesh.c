@@ -34,7 +34,10 @@
  * - the peak stress at h within 2.5 % of the h/2 one (measured 1.53 % dynamic, 1.18 % static), and
  *   the static peak stress in the asymptotic range with a Richardson error <= 2.5 % (p 1.86, 1.64 %).
  * Mutations tried: h = 12 in (`damage_mesh 12`, a mesh twice as coarse): fails (order not defined,
- * the damage is not monotone in h). Argument: h in inches (default 6).
+ * the damage is not monotone in h); the footprint load by the midpoint rule instead of 3x3 Gauss
+ * (element.c): fails (errors +91.9 %, +59.1 %); the nodal stress from one element instead of the
+ * node's average (stress.c): survives (+60.4 %, +40.0 %: the test bounds the mesh error, it does
+ * not pin the recovery). Argument: h in inches (default 6).
  */
 #include <math.h>
 #include <stdio.h>
