@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "cli_opts.h"
 #include "cli_units.h"
+#include "run_ckpt.h"
 #include "run_scale.h"
 
 const char pd_cli_help_run[] = "run a fleet study (default: the embedded baseline study); HDF5, CSV, JSON, figures";
@@ -588,30 +589,68 @@ static double stop_metric(const pd_fleet_blocks *blk, const extra_pavements *xp)
     return pd_study_stop_metric(all, n);
 }
 
+/* The identity, range [first, next) and counters of a partial of this study. */
+static int part_info(pd_context *ctx, const pd_study *s, long first, long next, int ranks, double steps, double kern,
+                     double flops, double seconds, pd_partial_info *pi)
+{
+    memset(pi, 0, sizeof *pi);
+    pi->seed = s->seed;
+    pi->realizations = (uint64_t)s->realizations;
+    pi->first = (uint64_t)first;
+    pi->next = (uint64_t)next;
+    pi->has_rows = 1;
+    pi->ranks = ranks;
+    pi->vehicle_steps = steps;
+    pi->kernel_seconds = kern;
+    pi->flops = flops;
+    pi->seconds = seconds;
+    return pd_study_hash(ctx, s, &pi->study_hash);
+}
+
 /* Finish part as the partial results of [first, next) with the counters of that range and every
- * accumulator (rows included). */
-static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
-                       double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                       pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+ * accumulator (rows included, unless rows = 0: a checkpoint, whose rows are in its row files). */
+static int finish_part_rows(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
+                            int rows, double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                            pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
 {
     pd_partial_info pi;
-    memset(&pi, 0, sizeof pi);
-    pi.seed = s->seed;
-    pi.realizations = (uint64_t)s->realizations;
-    pi.first = (uint64_t)first;
-    pi.next = (uint64_t)next;
-    pi.has_rows = 1;
-    pi.ranks = ranks;
-    pi.vehicle_steps = steps;
-    pi.kernel_seconds = kern;
-    pi.flops = flops;
-    pi.seconds = seconds;
-    int rc = pd_study_hash(ctx, s, &pi.study_hash);
+    int rc = part_info(ctx, s, first, next, ranks, steps, kern, flops, seconds, &pi);
+    pi.has_rows = rows;
     pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
     pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
     int n = all_pavements(dmg, blk, xp, d, b);
     return rc ? rc
               : pd_partial_finish_n(part, &pi, st, (const pd_fleet_damage *const *)d, (const pd_fleet_blocks *const *)b, n);
+}
+
+static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
+                       double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                       pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+{
+    return finish_part_rows(ctx, s, part, first, next, ranks, 1, steps, kern, flops, seconds, st, dmg, blk, xp);
+}
+
+/* --checkpoint at realization next (a block boundary): the rows since the last checkpoint into a new
+ * row file, then the checkpoint itself (the accumulators of [0, next) and the index of the row files)
+ * rewritten; the rows leave memory (docs/batch.md "Checkpoint and resume"). */
+static int write_checkpoint(pd_context *ctx, pd_run_ckpt *ck, const pd_study *s, pd_partial *part, long next,
+                            double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                            pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+{
+    int rc = PD_OK;
+    size_t len = 0;
+    if ((uint64_t)next > ck->last) {
+        pd_partial_info pi;
+        rc = part_info(ctx, s, (long)ck->last, next, 1, 0.0, 0.0, 0.0, 0.0, &pi);
+        if (!rc) rc = pd_partial_finish_rows(part, &pi);
+        const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+        if (!rc) rc = pd_run_ckpt_rows(ctx, ck, bytes, len, (uint64_t)next);
+        if (!rc) pd_partial_clear_rows(part);
+    }
+    if (!rc) rc = finish_part_rows(ctx, s, part, 0, next, 1, 0, steps, kern, flops, seconds, st, dmg, blk, xp);
+    const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+    if (!rc) rc = pd_run_ckpt_commit(ctx, ck, bytes, len);
+    return rc;
 }
 
 /* Encoded partial results (one finished part, or segments back to back) into the partial results
@@ -795,6 +834,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         return pd_cli_fail(PD_EXIT_FAIL, "run", "out of memory");
     }
     int code = PD_EXIT_OK, rc;
+    pd_run_resume ck_in; /* --resume: the checkpoint and its row files */
+    memset(&ck_in, 0, sizeof ck_in);
     char data_dir[1024] = "", study_file[1100];
     pd_ini *ini = NULL;
     rc = pd_cli_load_ini_or_default(ctx, "run", file, sets.v, sets.n, "baseline.ini (embedded)", pd_study_default_text(),
@@ -829,32 +870,15 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
     if (seed != UINT64_MAX) s->seed = seed;
     if (batch > 0) s->batch_size = batch;
     if (!stem) stem = s->name[0] ? s->name : "study";
-    unsigned char *ck_bytes = NULL; /* --resume: the checkpoint */
-    size_t ck_len = 0;
-    pd_partial_info ck_info;
-    memset(&ck_info, 0, sizeof ck_info);
+    if (sc->checkpoint && has_control(sc->checkpoint)) {
+        code = pd_cli_fail(PD_EXIT_INPUT, "run", "--checkpoint needs a file name without control characters");
+        goto done;
+    }
     if (sc->resume) {
-        /* refused before anything is written: not a checkpoint, another study or build */
-        pd_partial_meta meta;
-        rc = pd_partial_read_file(ctx, sc->resume, &ck_bytes, &ck_len, &meta);
-        if (!rc) rc = pd_partial_read_info(ctx, ck_bytes, ck_len, &ck_info);
-        if (!rc && strcmp(meta.kind, "checkpoint") != 0)
-            code = pd_cli_fail(PD_EXIT_INPUT, "run", "--resume %s: a %s, not a checkpoint of pavedyn run --checkpoint",
-                               sc->resume, meta.kind[0] ? meta.kind : "file of unknown kind");
-        else if (!rc) {
-            char what[1200];
-            snprintf(what, sizeof what, "checkpoint %s", sc->resume);
-            rc = pd_partial_check(ctx, s, &ck_info, what);
-            if (!rc && (ck_info.first != 0 || ck_info.next > (uint64_t)s->realizations))
-                code = pd_cli_fail(PD_EXIT_INPUT, "run", "--resume %s: realizations [%llu, %llu) do not start this run",
-                                   sc->resume, (unsigned long long)ck_info.first, (unsigned long long)ck_info.next);
-        }
-        if (rc) code = pd_cli_fail(rc == PD_ERR_NOMEM ? PD_EXIT_FAIL : PD_EXIT_INPUT, "run", "--resume: %s",
-                                   pd_context_last_error(ctx));
-        if (code) {
-            pd_partial_free_bytes(ctx, ck_bytes);
-            goto done;
-        }
+        /* refused before anything is written: not a checkpoint, another study or build, a row file
+         * missing, truncated or not the one the checkpoint recorded */
+        code = pd_run_resume_load(ctx, s, sc->resume, &ck_in);
+        if (code) goto done;
     }
     for (int k = 0; k < sc->nparts; k++) {
         /* pavedyn merge: every part of this study and build, before anything is written */
@@ -942,9 +966,27 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                                 "left in place\n",
                         kept, out_dir, stem);
         }
+        pd_run_ckpt ck; /* --checkpoint FILE: its lock, row files and index */
+        memset(&ck, 0, sizeof ck);
+        if (!rc && root && sc->checkpoint) {
+            size_t removed = 0;
+            rc = pd_run_ckpt_begin(ctx, sc->checkpoint, sc->resume ? &ck_in : NULL, &ck, &removed);
+            if (rc == PD_ERR_BUSY)
+                snprintf(dir_err, sizeof dir_err, "--checkpoint %s: another running process checkpoints into it (%s)",
+                         sc->checkpoint, pd_context_last_error(ctx));
+            else if (rc && rc != PD_ERR_NOMEM)
+                snprintf(dir_err, sizeof dir_err, "--checkpoint %s: %s", sc->checkpoint,
+                         rc == PD_ERR_IO && !ck.lock ? strerror(errno) : pd_context_last_error(ctx));
+            if (removed)
+                fprintf(stderr, "pavedyn run: removed %zu stale row file(s) %s.rows.* that no checkpoint lists (a killed "
+                                "checkpoint interval)\n",
+                        removed, sc->checkpoint);
+        }
         if (rc) {
             code = pd_cli_fail(pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), "run", "%s",
                                dir_err[0] ? dir_err : pd_context_last_error(ctx));
+            pd_run_ckpt_end(&ck, 0);
+            if (res) pd_results_abort(res);
             run_release(part, &xp, blk, dmg, st, f, b);
             if (!root) pd_run_mpi_send(sc, code, pd_context_last_error(ctx), strlen(pd_context_last_error(ctx)) + 1);
             else pd_run_mpi_abort(sc, code);
@@ -958,21 +1000,20 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
             t0 = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
         }
         double elapsed = 0.0, last_ck = 0.0;
-        if (!rc && ck_bytes) {
-            /* --resume: the checkpoint's rows into the outputs, its accumulators merged; on from its end */
+        char mpi_err[1100] = "";
+        if (!rc && sc->resume) {
+            /* --resume: the checkpoint's accumulators merged, the rows of its row files into the
+             * outputs (in index order); on from its end */
             pd_fleet_damage *dk[PD_STUDY_MAX_PAVEMENTS];
             pd_fleet_blocks *bk[PD_STUDY_MAX_PAVEMENTS];
             int nk = all_pavements(dmg, blk, &xp, dk, bk);
-            rc = pd_partial_merge_n(ctx, ck_bytes, ck_len, st, dk, bk, nk, res);
-            if (!rc && part) rc = pd_partial_add_rows_from(part, ck_bytes, ck_len);
-            first = (long)ck_info.next;
-            steps += ck_info.vehicle_steps;
-            kern += ck_info.kernel_seconds;
-            flops += ck_info.flops;
+            rc = pd_run_resume_apply(ctx, &ck_in, st, dk, bk, nk, res, mpi_err, sizeof mpi_err);
+            first = (long)ck_in.info.next;
+            steps += ck_in.info.vehicle_steps;
+            kern += ck_in.info.kernel_seconds;
+            flops += ck_in.info.flops;
         }
-        pd_partial_free_bytes(ctx, ck_bytes);
-        ck_bytes = NULL;
-        char mpi_err[1100] = "";
+        pd_run_resume_free(ctx, &ck_in);
         size_t cap = pd_fleet_batch_capacity(f);
         /* batches end on block boundaries (a block is then never split over two launches' ends) */
         long bs = pd_study_stats_block(s);
@@ -1040,13 +1081,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 if (!rc && xp.n && (next % bs == 0 || next == hi)) rc = extra_close(&xp);
                 elapsed = now_since(t0);
                 if (!rc && sc->checkpoint && next < end && next % bs == 0 && elapsed - last_ck >= sc->checkpoint_every_s) {
-                    /* --checkpoint: every accumulator, the rows so far and the next index, atomically */
-                    rc = finish_part(ctx, s, part, 0, next, 1, steps, kern, flops, elapsed, st, dmg, blk, &xp);
-                    if (!rc) {
-                        size_t len = 0;
-                        const unsigned char *bytes = pd_partial_bytes(part, &len);
-                        rc = write_part(ctx, sc->checkpoint, bytes, len, "checkpoint", "", "", 0, 0);
-                    }
+                    /* --checkpoint: the interval's rows once, then every accumulator and the next index */
+                    rc = write_checkpoint(ctx, &ck, s, part, next, steps, kern, flops, elapsed, st, dmg, blk, &xp);
                     last_ck = elapsed;
                 }
                 if (bar) progress(root && sc->ranks > 1 && rounds ? next : progressed, span, elapsed, 0);
@@ -1248,6 +1284,9 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         if (!rc) rc = pd_results_commit(res, NULL, NULL);
         else pd_results_abort(res);
         res = NULL;
+        /* --checkpoint: once the outputs hold every row, the checkpoint and its row files go; after a
+         * failure they stay for --resume */
+        pd_run_ckpt_end(&ck, !rc);
         if (rc) {
             if (bar) fputc('\n', stderr);
             code = pd_cli_fail(pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), "run", "%s",
@@ -1309,6 +1348,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         run_release(part, &xp, blk, dmg, st, f, b);
     }
 done:
+    pd_run_resume_free(ctx, &ck_in);
     pd_ini_destroy(ini);
     free(s);
     pd_context_destroy(ctx);

@@ -393,10 +393,41 @@ typedef struct {
     int64_t stats_block, nst, P;
     int32_t damage, save_forces, has_rows, ranks;
     double steps, kernel_s, flops, seconds;
-    /* format version 3: the pavements of the damage stage (0 without one) and their points */
-    int32_t npav, reserved;
+    /* format version 3: the pavements of the damage stage (0 without one) and their points;
+     * rows_only (0 in every file before it was used): 1 for the rows of a checkpoint interval
+     * (pd_partial_finish_rows), whose state section is empty */
+    int32_t npav, rows_only;
     int64_t Pk[PD_STUDY_MAX_PAVEMENTS];
 } header;
+
+static void fill_header(const pd_partial *p, const pd_partial_info *info, long stats_block, header *hp)
+{
+    header h;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, MAGIC, 8);
+    h.bom = BOM;
+    h.version = PD_PARTIAL_VERSION;
+    snprintf(h.build, sizeof h.build, "%s", pd_build_id());
+    h.study_hash = info->study_hash;
+    h.seed = info->seed;
+    h.realizations = info->realizations;
+    h.first = info->first;
+    h.next = info->next;
+    h.stats_block = stats_block;
+    h.nst = (int64_t)p->nst;
+    h.P = (int64_t)p->P[0];
+    h.npav = p->npav;
+    for (int k = 0; k < p->npav; k++) h.Pk[k] = (int64_t)p->P[k];
+    h.damage = p->damage;
+    h.save_forces = p->save_forces;
+    h.has_rows = info->has_rows;
+    h.ranks = info->ranks;
+    h.steps = info->vehicle_steps;
+    h.kernel_s = info->kernel_seconds;
+    h.flops = info->flops;
+    h.seconds = info->seconds;
+    *hp = h;
+}
 
 pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st, const pd_fleet_damage *d,
                             const pd_fleet_blocks *bl)
@@ -415,29 +446,7 @@ pd_status pd_partial_finish_n(pd_partial *p, const pd_partial_info *info, const 
     for (int k = 0; k < n; k++)
         if (!bl[k] || (p->damage && !d[k])) return pd_error(p->ctx, PD_ERR_INVALID, "pd_partial_finish: NULL argument");
     header h;
-    memset(&h, 0, sizeof h);
-    memcpy(h.magic, MAGIC, 8);
-    h.bom = BOM;
-    h.version = PD_PARTIAL_VERSION;
-    snprintf(h.build, sizeof h.build, "%s", pd_build_id());
-    h.study_hash = info->study_hash;
-    h.seed = info->seed;
-    h.realizations = info->realizations;
-    h.first = info->first;
-    h.next = info->next;
-    h.stats_block = pd_fleet_blocks_size(bl[0]);
-    h.nst = (int64_t)p->nst;
-    h.P = (int64_t)p->P[0];
-    h.npav = p->npav;
-    for (int k = 0; k < p->npav; k++) h.Pk[k] = (int64_t)p->P[k];
-    h.damage = p->damage;
-    h.save_forces = p->save_forces;
-    h.has_rows = info->has_rows;
-    h.ranks = info->ranks;
-    h.steps = info->vehicle_steps;
-    h.kernel_s = info->kernel_seconds;
-    h.flops = info->flops;
-    h.seconds = info->seconds;
+    fill_header(p, info, pd_fleet_blocks_size(bl[0]), &h);
     pd_bytes *o = &p->out;
     o->n = 0;
     pd_bytes_put(o, &h, sizeof h);
@@ -457,6 +466,33 @@ pd_status pd_partial_finish_n(pd_partial *p, const pd_partial_info *info, const 
     memcpy(o->p + at, &len, sizeof len);
     p->finished = 1;
     return PD_OK;
+}
+
+pd_status pd_partial_finish_rows(pd_partial *p, const pd_partial_info *info)
+{
+    if (!p || !info) return pd_error(p ? p->ctx : NULL, PD_ERR_INVALID, "pd_partial_finish_rows: NULL argument");
+    pd_partial_info in = *info;
+    in.has_rows = 1;
+    header h;
+    fill_header(p, &in, pd_study_stats_block(p->s), &h);
+    h.rows_only = 1;
+    pd_bytes *o = &p->out;
+    o->n = 0;
+    pd_bytes_put(o, &h, sizeof h);
+    pd_bytes_u64(o, p->rows.n + sizeof(uint64_t));
+    pd_bytes_put(o, p->rows.p, p->rows.n);
+    pd_bytes_u64(o, 0); /* end of the row batches */
+    pd_bytes_u64(o, 0); /* no state */
+    if (o->bad) return PD_ERR_NOMEM;
+    p->finished = 1;
+    return PD_OK;
+}
+
+uint64_t pd_partial_hash(const unsigned char *data, size_t len)
+{
+    fnv f = { 0xcbf29ce484222325ULL };
+    fnv_add(&f, data, len);
+    return f.h;
 }
 
 const unsigned char *pd_partial_bytes(const pd_partial *p, size_t *len)
@@ -510,6 +546,7 @@ pd_status pd_partial_read_info(pd_context *ctx, const unsigned char *data, size_
     info->kernel_seconds = h.kernel_s;
     info->flops = h.flops;
     info->seconds = h.seconds;
+    info->has_state = !h.rows_only;
     return PD_OK;
 }
 
@@ -680,6 +717,39 @@ static int append_batch(pd_context *ctx, pd_reader *rd, const header *h, size_t 
     return rc;
 }
 
+/* Every row batch from rd (at the start of the rows) into r, up to the batches' terminator. */
+static int append_rows(pd_context *ctx, pd_reader *rd, const header *h, pd_fleet_damage *const *d, pd_results *r)
+{
+    for (;;) {
+        uint64_t nb = pd_reader_u64(rd);
+        if (rd->bad) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
+        if (nb == 0) return PD_OK;
+        if (nb > ((uint64_t)1 << 24)) return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt row batch");
+        int rc = append_batch(ctx, rd, h, (size_t)nb, d, r);
+        if (rc) return rc;
+    }
+}
+
+pd_status pd_partial_append_rows(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_damage *const *d, int n,
+                                 pd_results *r)
+{
+    pd_partial_info info;
+    int rc = pd_partial_read_info(ctx, data, len, &info);
+    if (rc) return rc;
+    if (!r) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_append_rows: NULL argument");
+    header h;
+    memcpy(&h, data, sizeof h);
+    if (!h.has_rows) return pd_error(ctx, PD_ERR_INVALID, "partial results without rows");
+    if (h.damage && (!d || (h.damage ? h.npav : 1) != n))
+        return pd_error(ctx, PD_ERR_INVALID, "partial results of %d pavement(s), appended into %d", (int)h.npav, d ? n : 0);
+    for (int k = 0; h.damage && k < n; k++)
+        if (!d[k]) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_append_rows: NULL argument");
+    pd_reader rd = { data, len, sizeof h, 0 };
+    uint64_t rows_len = pd_reader_u64(&rd);
+    if (rd.bad || rows_len > len - rd.off) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
+    return append_rows(ctx, &rd, &h, h.damage ? d : NULL, r);
+}
+
 pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st, pd_fleet_damage *d,
                            pd_fleet_blocks *bl, pd_results *r)
 {
@@ -694,6 +764,10 @@ pd_status pd_partial_merge_n(pd_context *ctx, const unsigned char *data, size_t 
     if (rc) return rc;
     header h;
     memcpy(&h, data, sizeof h);
+    if (h.rows_only)
+        return pd_error(ctx, PD_ERR_PARSE, "partial results of realizations [%llu, %llu): the rows of a checkpoint interval, "
+                                           "without the accumulators",
+                        (unsigned long long)h.first, (unsigned long long)h.next);
     if (h.damage && (!d || !d[0])) return pd_error(ctx, PD_ERR_INVALID, "partial results with damage, but no damage stage here");
     /* the pavements of the writer and of this run: the study hash covers them, so a mismatch is a
      * caller's error (a study with several pavements merged through pd_partial_merge) */
@@ -707,16 +781,8 @@ pd_status pd_partial_merge_n(pd_context *ctx, const unsigned char *data, size_t 
     if (rd.bad || rows_len > len - rd.off) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
     size_t rows_end = rd.off + (size_t)rows_len;
     if (r && !h.has_rows) return pd_error(ctx, PD_ERR_INVALID, "partial results without rows");
-    if (r) {
-        for (;;) {
-            uint64_t nb = pd_reader_u64(&rd);
-            if (rd.bad) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated rows");
-            if (nb == 0) break;
-            if (nb > ((uint64_t)1 << 24)) return pd_error(ctx, PD_ERR_PARSE, "partial results: corrupt row batch");
-            rc = append_batch(ctx, &rd, &h, (size_t)nb, h.damage ? d : NULL, r);
-            if (rc) return rc;
-        }
-    }
+    if (r) rc = append_rows(ctx, &rd, &h, h.damage ? d : NULL, r);
+    if (rc) return rc;
     rd.off = rows_end;
     uint64_t state_len = pd_reader_u64(&rd);
     if (rd.bad || state_len > len - rd.off) return pd_error(ctx, PD_ERR_PARSE, "partial results: truncated state");
@@ -769,8 +835,32 @@ static int h5_read_attr_str(hid_t obj, const char *name, char *out, size_t len)
     return bad ? -1 : 0;
 }
 
+/* A text as the scalar fixed-length string dataset `name` of f (h5dump prints it as text). */
+static int h5_text_dataset(hid_t f, const char *name, const char *text)
+{
+    size_t n = strlen(text);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    int bad = t < 0 || H5Tset_size(t, n ? n : 1) < 0;
+    hid_t sp = bad ? -1 : H5Screate(H5S_SCALAR);
+    hid_t d = sp < 0 ? -1 : H5Dcreate2(f, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= d < 0;
+    if (d >= 0) {
+        bad |= H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, n ? text : "") < 0;
+        bad |= H5Dclose(d) < 0;
+    }
+    if (sp >= 0) H5Sclose(sp);
+    if (t >= 0) H5Tclose(t);
+    return bad;
+}
+
 pd_status pd_partial_write_file(pd_context *ctx, const char *path, const unsigned char *data, size_t len,
                                 const pd_partial_meta *meta)
+{
+    return pd_partial_write_checkpoint(ctx, path, data, len, meta, NULL);
+}
+
+pd_status pd_partial_write_checkpoint(pd_context *ctx, const char *path, const unsigned char *data, size_t len,
+                                      const pd_partial_meta *meta, const char *row_files)
 {
     if (!ctx || !path || !data || !meta) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_write_file: NULL argument");
     pd_partial_info info;
@@ -809,6 +899,7 @@ pd_status pd_partial_write_file(pd_context *ctx, const char *path, const unsigne
             bad |= H5Dclose(d) < 0;
         }
         if (sp >= 0) H5Sclose(sp);
+        if (row_files) bad |= h5_text_dataset(f, "row_files", row_files);
         if (bad) (void)truncate(pd_outfile_tmp_path(of), 0); /* room for the close on a full disk */
         bad |= H5Fclose(f) < 0;
     }
@@ -874,6 +965,39 @@ pd_status pd_partial_read_file(pd_context *ctx, const char *path, unsigned char 
 }
 
 void pd_partial_free_bytes(pd_context *ctx, unsigned char *data) { pd_free(ctx, data); }
+
+pd_status pd_partial_read_row_files(pd_context *ctx, const char *path, char **text)
+{
+    if (!ctx || !path || !text) return pd_error(ctx, PD_ERR_INVALID, "pd_partial_read_row_files: NULL argument");
+    *text = NULL;
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return pd_error(ctx, PD_ERR_IO, "%s: cannot open", path);
+    int rc = PD_OK;
+    if (H5Lexists(f, "row_files", H5P_DEFAULT) > 0) {
+        hid_t d = H5Dopen2(f, "row_files", H5P_DEFAULT);
+        hid_t t = d >= 0 ? H5Dget_type(d) : -1;
+        size_t n = t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) ? H5Tget_size(t) : 0;
+        char *buf = n ? pd_malloc(ctx, n + 1) : NULL;
+        hid_t mt = buf ? H5Tcopy(H5T_C_S1) : -1;
+        if (!n) rc = pd_error(ctx, PD_ERR_PARSE, "%s: /row_files is no text", path);
+        else if (!buf) rc = PD_ERR_NOMEM;
+        else if (mt < 0 || H5Tset_size(mt, n) < 0 || H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+            rc = pd_error(ctx, PD_ERR_IO, "%s: reading /row_files failed", path);
+        if (!rc) {
+            buf[n] = '\0';
+            *text = buf;
+        } else {
+            pd_free(ctx, buf);
+        }
+        if (mt >= 0) H5Tclose(mt);
+        if (t >= 0) H5Tclose(t);
+        if (d >= 0) H5Dclose(d);
+    }
+    H5Fclose(f);
+    return rc;
+}
+
 
 pd_status pd_partial_add_rows_from(pd_partial *p, const unsigned char *data, size_t len)
 {

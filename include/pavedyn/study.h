@@ -473,6 +473,7 @@ typedef struct pd_partial_info {
     int npavements;         /* pavements whose damage the partial holds (0 without a damage stage) */
     int ranks;              /* MPI ranks of the writer */
     double vehicle_steps, kernel_seconds, flops, seconds; /* counters of the range */
+    int has_state;          /* 0: the rows of a checkpoint interval alone (pd_partial_finish_rows) */
 } pd_partial_info;
 /* Hash (FNV-1a 64) of everything a study's results depend on: its keys and the contents of its
  * vehicle, pavement and curve files (not their paths, not the batch size). */
@@ -501,7 +502,13 @@ pd_status pd_partial_finish(pd_partial *p, const pd_partial_info *info, const pd
 /* The same with every pavement: d[k], b[k] of pavement k, k < n (n = npav; 1 without [pavement]). */
 pd_status pd_partial_finish_n(pd_partial *p, const pd_partial_info *info, const pd_fleet_stats *st,
                               const pd_fleet_damage *const *d, const pd_fleet_blocks *const *b, int n);
+/* Encode header and rows alone, without the accumulators (the rows of a checkpoint interval:
+ * docs/batch.md "Checkpoint and resume"): info's range, identity and counters; the header says
+ * has_state = 0, and pd_partial_merge refuses such bytes (pd_partial_append_rows takes them). */
+pd_status pd_partial_finish_rows(pd_partial *p, const pd_partial_info *info);
 const unsigned char *pd_partial_bytes(const pd_partial *p, size_t *len);
+/* FNV-1a 64 of bytes (the content hash a checkpoint keeps of each of its row files). */
+uint64_t pd_partial_hash(const unsigned char *data, size_t len);
 /* The header of encoded bytes (PD_ERR_PARSE: not a partial, another byte order or version). */
 pd_status pd_partial_read_info(pd_context *ctx, const unsigned char *data, size_t len, pd_partial_info *info);
 /* Bytes that hold several partials back to back (the segments of a shard run with the stop rule,
@@ -521,6 +528,11 @@ pd_status pd_partial_merge(pd_context *ctx, const unsigned char *data, size_t le
 pd_status pd_partial_merge_n(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_stats *st,
                              pd_fleet_damage *const *d, pd_fleet_blocks *const *b, int n, struct pd_results *r);
 
+/* Append the rows of encoded bytes (with or without state) to r, nothing merged (d[k]: pavement k's
+ * damage stage, k < n, naming its rows; NULL / n = 1 without [pavement]). */
+pd_status pd_partial_append_rows(pd_context *ctx, const unsigned char *data, size_t len, pd_fleet_damage *const *d, int n,
+                                 struct pd_results *r);
+
 /* Partial results files (`--shard`, `--checkpoint`): HDF5 with the bytes in /partial (uint8) and the
  * root attributes format, format_version, build, study_hash (hex), seed, first, next,
  * realizations, kind, study_file, run_args, shard, shards; written atomically (pd_outfile). */
@@ -532,6 +544,13 @@ typedef struct pd_partial_meta {
 } pd_partial_meta;
 pd_status pd_partial_write_file(pd_context *ctx, const char *path, const unsigned char *data, size_t len,
                                 const pd_partial_meta *meta);
+/* The same with the text row_files (NULL: none) as the scalar string dataset /row_files (a
+ * checkpoint's index of its row files: docs/batch.md "Checkpoint and resume"). */
+pd_status pd_partial_write_checkpoint(pd_context *ctx, const char *path, const unsigned char *data, size_t len,
+                                      const pd_partial_meta *meta, const char *row_files);
+/* /row_files of a partial results file: *text from the context's allocator (free with
+ * pd_partial_free_bytes), NULL when the file has none. */
+pd_status pd_partial_read_row_files(pd_context *ctx, const char *path, char **text);
 /* *data from the context's allocator (free with pd_partial_free_bytes). */
 pd_status pd_partial_read_file(pd_context *ctx, const char *path, unsigned char **data, size_t *len, pd_partial_meta *meta);
 void pd_partial_free_bytes(pd_context *ctx, unsigned char *data);
