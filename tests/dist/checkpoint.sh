@@ -132,7 +132,8 @@ pd_same_outputs "$tmp/full" "$tmp/out1" small "$tmp/full.json" "$tmp/res1.json" 
 # Bounded cost: a run checkpointing after every block, watched to the end. The checkpoint holds the
 # accumulators alone: it grows only as the sparse histograms gain bins (here about 600 B per
 # realization, bounded by the histograms' sizes), not by the rows (about 980 B per realization in the
-# row files); the old checkpoint that rewrote every row grew by both. Every row file is written once.
+# row files); the old checkpoint that rewrote every row grew by both. Every row file is written once
+# and holds its interval's rows alone (the row files' bytes per realization stay the same).
 watch "$tmp/ckw.h5" 400 "$tmp/wb" --checkpoint-every 0.001 --out-dir "$tmp/outb" --no-figures
 python3 - "$tmp/wb" <<'PY' > "$tmp/wb.txt" && ok "checkpoint size bounded: $(cat "$tmp/wb.txt")" || bad "checkpoint size: $(cat "$tmp/wb.txt") $(cat "$tmp/wb")"
 import sys
@@ -145,6 +146,8 @@ assert r2 > r1 > 0, "no row files"
 grow, rowgrow = c2 - c1, r2 - r1
 print("ck %d B at %d, %d B at %d: +%d B while the row files grew by %d B (%.2f)" % (c1, n1, c2, n2, grow, rowgrow, grow / rowgrow))
 assert grow < 0.8 * rowgrow
+# each interval's rows once: the row files grow in proportion to the realizations they hold
+assert r2 / n2 <= 1.1 * r1 / n1, "row files of %d B per realization at %d, %d at %d" % (r1 / n1, n1, r2 / n2, n2)
 PY
 [ ! -s "$tmp/wb.changed" ] && [ -s "$tmp/wb.md5" ] && ok "every row file written once (md5 unchanged while the run went on: $(wc -l < "$tmp/wb.md5") files)" \
   || bad "row files rewritten: $(cat "$tmp/wb.changed" 2>/dev/null)"
