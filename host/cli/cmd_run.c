@@ -668,16 +668,84 @@ static int write_part(pd_context *ctx, const char *path, const unsigned char *by
     return pd_partial_write_file(ctx, path, bytes, len, &meta);
 }
 
-/* A rank > 0: the partial results of its range [first, next) to rank 0, or its failure rc with
- * the context's message (rank 0 reports it). */
-static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_partial *part, int rc, long first,
-                      long next, double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                      pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+/* A rank > 0's rows on their way to rank 0 (docs/batch.md "Distributed runs"): every batch's rows,
+ * encoded as the rows of [from, next) (pd_partial_finish_rows), go at once into an unlinked
+ * temporary file in the output folder, each with its length before it; the rank keeps one batch in
+ * memory. */
+typedef struct rank_spill {
+    FILE *fp;   /* NULL until the first batch */
+    long from;  /* the first realization not yet spilled */
+    uint64_t bytes;
+} rank_spill;
+
+/* The rows of part (those of [sp->from, next)) to the spill file; part's rows cleared. */
+static int spill_rows(pd_context *ctx, const pd_study *s, const char *out_dir, const char *stem, int rank, pd_partial *part,
+                      rank_spill *sp, long next, char *err, size_t errlen)
 {
-    if (!rc) rc = finish_part(ctx, s, part, first, next, sc->ranks, steps, kern, flops, seconds, st, dmg, blk, xp);
+    if (next <= sp->from) return PD_OK;
+    if (!sp->fp) {
+        char path[1400];
+        int rc = pd_mkdir_p(ctx, out_dir);
+        if (rc) return rc;
+        snprintf(path, sizeof path, "%s/.%s.rank%d.XXXXXX", out_dir, stem, rank);
+        int fd = mkstemp(path);
+        if (fd < 0 || unlink(path) != 0 || !(sp->fp = fdopen(fd, "w+b"))) {
+            snprintf(err, errlen, "rank %d: cannot create its temporary rows file in %s: %s", rank, out_dir, strerror(errno));
+            if (fd >= 0 && !sp->fp) close(fd);
+            return PD_ERR_IO;
+        }
+    }
+    pd_partial_info pi;
+    int rc = part_info(ctx, s, sp->from, next, 1, 0.0, 0.0, 0.0, 0.0, &pi);
+    if (!rc) rc = pd_partial_finish_rows(part, &pi);
     size_t len = 0;
     const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
-    const char *msg = pd_context_last_error(ctx);
+    uint64_t n = (uint64_t)len;
+    if (!rc && (fwrite(&n, sizeof n, 1, sp->fp) != 1 || fwrite(bytes, 1, len, sp->fp) != len)) {
+        snprintf(err, errlen, "rank %d: writing its temporary rows file in %s failed: %s", rank, out_dir, strerror(errno));
+        rc = PD_ERR_IO;
+    }
+    if (!rc) {
+        pd_partial_clear_rows(part);
+        sp->from = next;
+        sp->bytes += sizeof n + len;
+    }
+    return rc;
+}
+
+/* A rank > 0: its spilled rows to rank 0, one message per batch, then the state of its range
+ * [first, next) without rows (a message of its own); or its failure rc with the context's message
+ * (err when set) instead of what is left (rank 0 reports it). The spill file is emptied. */
+static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_partial *part, rank_spill *sp, int rc,
+                      long first, long next, double steps, double kern, double flops, double seconds,
+                      const pd_fleet_stats *st, pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp,
+                      char *err, size_t errlen)
+{
+    if (!rc && sp->fp) {
+        if (fflush(sp->fp) != 0 || fseek(sp->fp, 0, SEEK_SET) != 0) {
+            snprintf(err, errlen, "rank %d: reading back its temporary rows file failed: %s", sc->rank, strerror(errno));
+            rc = PD_ERR_IO;
+        }
+        for (uint64_t at = 0; !rc && at < sp->bytes;) {
+            uint64_t n = 0;
+            unsigned char *b = NULL;
+            if (fread(&n, sizeof n, 1, sp->fp) != 1 || n > sp->bytes - at || !(b = malloc(n ? (size_t)n : 1)) ||
+                fread(b, 1, (size_t)n, sp->fp) != (size_t)n) {
+                snprintf(err, errlen, "rank %d: reading back its temporary rows file failed", sc->rank);
+                rc = PD_ERR_IO;
+            } else if (pd_run_mpi_send(sc, 0, b, (size_t)n)) {
+                rc = PD_ERR_IO; /* the transport failed: rank 0 sees it too */
+            }
+            free(b);
+            at += sizeof n + n;
+        }
+        if (ftruncate(fileno(sp->fp), 0) != 0 || fseek(sp->fp, 0, SEEK_SET) != 0) rc = rc ? rc : PD_ERR_IO;
+        sp->bytes = 0;
+    }
+    if (!rc) rc = finish_part_rows(ctx, s, part, first, next, sc->ranks, 0, steps, kern, flops, seconds, st, dmg, blk, xp);
+    size_t len = 0;
+    const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+    const char *msg = err && err[0] ? err : pd_context_last_error(ctx);
     if (rc) pd_run_mpi_send(sc, pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), msg,
                             strlen(msg) + 1);
     else pd_run_mpi_send(sc, 0, bytes, len);
@@ -695,7 +763,7 @@ static int merge_part(pd_context *ctx, const pd_study *s, const unsigned char *b
     pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
     pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
     int n = all_pavements(dmg, blk, xp, d, b);
-    if (!rc) rc = pd_partial_merge_n(ctx, bytes, len, st, d, b, n, res);
+    if (!rc) rc = pd_partial_merge_n(ctx, bytes, len, st, d, b, n, pi.has_rows ? res : NULL);
     if (!rc) {
         cnt[0] += pi.vehicle_steps;
         cnt[1] += pi.kernel_seconds;
@@ -711,6 +779,10 @@ static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd
                         size_t errlen)
 {
     int rc = PD_OK;
+    pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
+    pd_fleet_blocks *bb[PD_STUDY_MAX_PAVEMENTS];
+    const int np = all_pavements(dmg, blk, xp, d, bb);
+    long from = -1, at = -1; /* the rows received from the current rank */
     for (int k = 1; k < sc->ranks && !rc; k++) {
         unsigned char *bytes = NULL;
         size_t len = 0;
@@ -723,7 +795,31 @@ static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd
             snprintf(err, errlen, "rank %d: %.900s", k, len ? (const char *)bytes : "failed");
             rc = status == PD_EXIT_INPUT ? PD_ERR_PARSE : PD_ERR_IO;
         } else {
-            rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, xp, res, cnt);
+            pd_partial_info pi;
+            rc = pd_partial_read_info(ctx, bytes, len, &pi);
+            if (!rc) rc = pd_partial_check(ctx, s, &pi, "the results of an MPI rank");
+            if (!rc && !pi.has_state) {
+                /* one batch of the rank's rows: appended, the next message awaited */
+                if (at >= 0 && (long)pi.first != at) {
+                    snprintf(err, errlen, "MPI: rank %d sent the rows of [%llu, %llu) after those up to %ld", k,
+                             (unsigned long long)pi.first, (unsigned long long)pi.next, at);
+                    rc = PD_ERR_IO;
+                }
+                if (!rc) rc = pd_partial_append_rows(ctx, bytes, len, d, np, res);
+                if (at < 0) from = (long)pi.first;
+                at = (long)pi.next;
+                free(bytes);
+                if (!rc) k--; /* the same rank again */
+                continue;
+            }
+            /* the rank's state (and rows, when it sent them with it): its rows must be those received */
+            if (!rc && !pi.has_rows && pi.next > pi.first && (at < 0 || from != (long)pi.first || at != (long)pi.next)) {
+                snprintf(err, errlen, "MPI: rank %d sent rows up to %ld for its part [%llu, %llu)", k, at,
+                         (unsigned long long)pi.first, (unsigned long long)pi.next);
+                rc = PD_ERR_IO;
+            }
+            if (!rc) rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, xp, res, cnt);
+            at = from = -1;
         }
         free(bytes);
     }
@@ -1036,6 +1132,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         long done_total = s->realizations; /* realizations in the outputs */
         long progressed = 0;               /* realizations this process has run (the bar) */
         int sent = 0;                      /* a rank > 0 sent its rounds already (nothing left at the end) */
+        rank_spill spill = { NULL, first, 0 }; /* a rank > 0: its rows on their way to rank 0 */
+        const int spilling = sc->ranks > 1 && !root && !shard && part;
         unsigned char *segs = NULL;        /* --shard with --target-rse: the segments of the rounds */
         size_t nsegs = 0;
         for (int more = 1; more && !rc;) {
@@ -1052,6 +1150,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 if (hi > end) hi = end;
                 if (hi < lo) hi = lo;
             }
+            spill.from = lo;
             for (long next = lo; next < hi && !rc;) {
                 size_t n = (size_t)(hi - next) < cap ? (size_t)(hi - next) : cap;
                 const pd_realization_result *rr;
@@ -1077,6 +1176,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 flops += rs.flops;
                 next += (long)n;
                 progressed += (long)n;
+                /* a rank > 0 keeps no rows: each batch's go to its spill file at once */
+                if (!rc && spilling) rc = spill_rows(ctx, s, out_dir, stem, sc->rank, part, &spill, next, mpi_err, sizeof mpi_err);
                 if (!rc && (next % bs == 0 || next == hi)) rc = pd_fleet_blocks_close(blk);
                 if (!rc && xp.n && (next % bs == 0 || next == hi)) rc = extra_close(&xp);
                 elapsed = now_since(t0);
@@ -1111,7 +1212,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                         }
                     }
                 } else {
-                    send_part(ctx, sc, s, part, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk, &xp);
+                    send_part(ctx, sc, s, part, &spill, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk, &xp, mpi_err,
+                              sizeof mpi_err);
                     sent = 1;
                 }
                 /* the next round starts empty: its state and rows are sent on their own */
@@ -1192,9 +1294,12 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         }
         if (!root && !shard) {
             /* a rank > 0: its rows and accumulators to rank 0, or its failure (round by round: sent) */
-            if (!sent) send_part(ctx, sc, s, part, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk, &xp);
+            if (!sent)
+                send_part(ctx, sc, s, part, &spill, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk, &xp, mpi_err,
+                          sizeof mpi_err);
             code = rc ? PD_EXIT_FAIL : PD_EXIT_OK;
         }
+        if (spill.fp) fclose(spill.fp);
         if (!root) {
             run_release(part, &xp, blk, dmg, st, f, b);
             goto done;
