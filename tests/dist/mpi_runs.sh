@@ -20,6 +20,12 @@ done
 same "$tmp/m1" "$tmp/m2" small "$tmp/m1.json" "$tmp/m2.json" "2 ranks = 1 rank (70 realizations, last block partial, forces saved)"
 same "$tmp/m1" "$tmp/m3" small "$tmp/m1.json" "$tmp/m3.json" "3 ranks = 1 rank"
 same "$tmp/p" "$tmp/m3" small "$tmp/p.json" "$tmp/m3.json" "3 ranks = the plain run"
+# several batches per rank (batches of 10 in blocks of 20): a rank > 0 holds no rows, it spills each
+# batch's and streams them to rank 0 one batch per message, then its state; still the plain run's
+$MPIRUN -n 3 "$PAVEDYN" run "$tmp/fleet.ini" --backend simd --json --quiet --save-forces --batch 10 --out-dir "$tmp/b3" \
+  > "$tmp/b3.json" 2>"$tmp/err" || bad "3 ranks, batches of 10: $(cat "$tmp/err")"
+pd_same_outputs "$tmp/p" "$tmp/b3" small "$tmp/p.json" "$tmp/b3.json" "3 ranks, batches of 10 (rows streamed batch by batch) = the plain run" ranks batch_size
+[ -z "$(ls -A "$tmp/b3" | grep -e '^\.' -e 'tmp')" ] && ok "no rank's temporary rows file left" || bad "left in the output folder: $(ls -A "$tmp/b3")"
 [ "$(ls "$tmp/m3" | grep -c tmp)" -eq 0 ] && ok "no temporaries left" || bad "temporaries left: $(ls "$tmp/m3")"
 if [ -n "${PD_NOMPI_PAVEDYN:-}" ]; then
   "$PD_NOMPI_PAVEDYN" run "$tmp/fleet.ini" --backend simd --json --quiet --save-forces --out-dir "$tmp/n" > "$tmp/n.json" 2>/dev/null
@@ -36,6 +42,8 @@ printf '[pavement]\nfile = pav.ini\n[damage]\nfatigue = zmd\nwander_offsets = 5\
 "$PAVEDYN" run "$tmp/dmg.ini" --backend simd --json --quiet --out-dir "$tmp/dp" > "$tmp/dp.json" 2>"$tmp/err" || bad "damage plain: $(cat "$tmp/err")"
 $MPIRUN -n 3 "$PAVEDYN" run "$tmp/dmg.ini" --backend simd --json --quiet --out-dir "$tmp/d3" > "$tmp/d3.json" 2>"$tmp/err" || bad "damage 3 ranks: $(cat "$tmp/err")"
 same "$tmp/dp" "$tmp/d3" small "$tmp/dp.json" "$tmp/d3.json" "damage stage: 3 ranks = plain (rows, maps, histograms, sample history)"
+$MPIRUN -n 3 "$PAVEDYN" run "$tmp/dmg.ini" --backend simd --json --quiet --batch 5 --out-dir "$tmp/d3b" > "$tmp/d3b.json" 2>"$tmp/err" || bad "damage 3 ranks, batches of 5: $(cat "$tmp/err")"
+pd_same_outputs "$tmp/dp" "$tmp/d3b" small "$tmp/dp.json" "$tmp/d3b.json" "damage stage: 3 ranks, batches of 5 (damage rows streamed batch by batch) = plain" ranks batch_size
 # an input error: exit 2 from the ranks, reported once
 printf 'oops\n' >> "$tmp/bad.ini"; cat "$tmp/fleet.ini" >> "$tmp/bad.ini"
 out=$($MPIRUN -n 2 "$PAVEDYN" run "$tmp/bad.ini" --quiet --out-dir "$tmp/bad" 2>&1); rc=$?
