@@ -883,8 +883,9 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                        "run only part K of N (whole statistics blocks) into DIR/STEM_shard_K_of_N.h5,\n"
                        "partial results for `pavedyn merge` (any scheduler, e.g. a Slurm job array)"),
         PD_CLI_PATH_OPT("--checkpoint", &sc->checkpoint, "FILE",
-                        "every --checkpoint-every T (default 60 s) at a block boundary: the state and\n"
-                        "rows so far into FILE (atomic); --resume FILE continues such a run exactly"),
+                        "every --checkpoint-every T (default 60 s) at a block boundary: the rows since\n"
+                        "the last one into FILE.rows.A-B (once), the state and their index into FILE\n"
+                        "(atomic); --resume FILE continues such a run exactly; removed after the run"),
         PD_CLI_STR_OPT("--checkpoint-every", &every, "T",
                        "checkpoint interval: a time with its unit or seconds (default 60 s)"),
         PD_CLI_PATH_OPT("--resume", &sc->resume, "FILE",
