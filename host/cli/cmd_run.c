@@ -1067,13 +1067,10 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         memset(&ck, 0, sizeof ck);
         if (!rc && root && sc->checkpoint) {
             size_t removed = 0;
-            rc = pd_run_ckpt_begin(ctx, sc->checkpoint, sc->resume ? &ck_in : NULL, &ck, &removed);
+            rc = pd_run_ckpt_begin(ctx, sc->checkpoint, sc->resume ? &ck_in : NULL, &ck, &removed, dir_err, sizeof dir_err);
             if (rc == PD_ERR_BUSY)
                 snprintf(dir_err, sizeof dir_err, "--checkpoint %s: another running process checkpoints into it (%s)",
                          sc->checkpoint, pd_context_last_error(ctx));
-            else if (rc && rc != PD_ERR_NOMEM)
-                snprintf(dir_err, sizeof dir_err, "--checkpoint %s: %s", sc->checkpoint,
-                         rc == PD_ERR_IO && !ck.lock ? strerror(errno) : pd_context_last_error(ctx));
             if (removed)
                 fprintf(stderr, "pavedyn run: removed %zu stale row file(s) %s.rows.* that no checkpoint lists (a killed "
                                 "checkpoint interval)\n",

@@ -256,13 +256,14 @@ static int is_row_file(const char *name, const char *base, long *pid)
     return 1;
 }
 
-pd_status pd_run_ckpt_begin(pd_context *ctx, const char *path, const pd_run_resume *from, pd_run_ckpt *ck, size_t *removed)
+pd_status pd_run_ckpt_begin(pd_context *ctx, const char *path, const pd_run_resume *from, pd_run_ckpt *ck, size_t *removed,
+                            char *err, size_t errlen)
 {
     memset(ck, 0, sizeof *ck);
     ck->path = path;
     *removed = 0;
     if (split_path(path, ck->dir, sizeof ck->dir, ck->base, sizeof ck->base) || !ck->base[0]) {
-        fprintf(stderr, "pavedyn run: --checkpoint %s: %s\n", path, ck->base[0] ? strerror(errno) : "no file name");
+        snprintf(err, errlen, "--checkpoint %s: %s", path, ck->base[0] ? strerror(errno) : "no file name");
         return PD_ERR_IO;
     }
     char lock[PATH_MAX + 600];

@@ -62,9 +62,10 @@ typedef struct pd_run_ckpt {
 /* Take FILE.lock (PD_ERR_BUSY while another process checkpoints into FILE), start from the resumed
  * checkpoint `from` (NULL: none; its row files are kept and listed again), and remove the stale files
  * named FILE.rows.* that no such checkpoint lists: row files of an interval whose checkpoint a kill
- * never wrote, and temporaries of dead processes (*removed counts them). */
+ * never wrote, and temporaries of dead processes (*removed counts them). A folder that cannot be
+ * resolved: PD_ERR_IO with the message in err; else the context has it. */
 pd_status pd_run_ckpt_begin(pd_context *ctx, const char *path, const pd_run_resume *from, pd_run_ckpt *ck,
-                            size_t *removed);
+                            size_t *removed, char *err, size_t errlen);
 /* The rows of [ck->last, next) (encoded by pd_partial_finish_rows) into the new row file
  * FILE.rows.LAST-NEXT (atomic), listed from now on. */
 pd_status pd_run_ckpt_rows(pd_context *ctx, pd_run_ckpt *ck, const unsigned char *bytes, size_t len, uint64_t next);
