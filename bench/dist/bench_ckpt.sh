@@ -10,18 +10,22 @@
 # in both) the same run without --checkpoint. Prints per run: checkpoints seen, bytes written by the
 # last one seen and their mean, the checkpoint file's size then, and GNU time's peak RSS (kB).
 # Usage: bench_ckpt.sh OLD_PAVEDYN NEW_PAVEDYN [N...]   (default N: 2000 8000)
+# Environment: STUDY=FILE runs that study instead of the embedded one (e.g. one without [pavement],
+# whose peak RSS is not set by the damage plan's construction); its stem must be STEM (default
+# baseline) for the output check.
 set -u
 OLD=$1; NEW=$2; shift 2
 NS=${*:-2000 8000}
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 export OMP_NUM_THREADS=2
+STUDY=${STUDY:-}; STEM=${STEM:-baseline}
 next_of() { h5dump -a /next "$1" 2>/dev/null | sed -n 's/.*(0): \([0-9]*\).*/\1/p'; }
 printf '%-5s %6s %11s %9s %16s %14s %14s %12s %12s\n' build N checkpoints last_next bytes_last_ckpt bytes_mean_ckpt ckpt_file_last rss_ckpt_kB rss_plain_kB
 for n in $NS; do
   for which in old new; do
     P=$OLD; [ $which = new ] && P=$NEW
     d=$T/$which$n; mkdir -p "$d"
-    /usr/bin/time -f %M -o "$d/rss" "$P" run --realizations "$n" --batch 100 --no-figures --quiet --out-dir "$d/out" \
+    /usr/bin/time -f %M -o "$d/rss" "$P" run $STUDY --realizations "$n" --batch 100 --no-figures --quiet --out-dir "$d/out" \
       --checkpoint "$d/ck.h5" --checkpoint-every 1 > /dev/null 2> "$d/err" &
     pid=$!
     last=; cnt=0; sum=0; lastb=0; lastn=0; lastf=0
@@ -40,9 +44,9 @@ for n in $NS; do
     done
     wait $pid
     if [ $which = new ]; then
-      /usr/bin/time -f %M -o "$d/rss0" "$P" run --realizations "$n" --batch 100 --no-figures --quiet --out-dir "$d/out0" > /dev/null 2>&1
-      cmp -s "$d/out/baseline_damage.csv" "$d/out0/baseline_damage.csv" || echo "warning: N=$n: outputs differ with --checkpoint"
-      cmp -s "$d/out/baseline_damage.csv" "$T/old$n/out/baseline_damage.csv" || echo "warning: N=$n: old and new outputs differ"
+      /usr/bin/time -f %M -o "$d/rss0" "$P" run $STUDY --realizations "$n" --batch 100 --no-figures --quiet --out-dir "$d/out0" > /dev/null 2>&1
+      cmp -s "$d/out/${STEM}_summary.csv" "$d/out0/${STEM}_summary.csv" || echo "warning: N=$n: outputs differ with --checkpoint"
+      cmp -s "$d/out/${STEM}_summary.csv" "$T/old$n/out/${STEM}_summary.csv" || echo "warning: N=$n: old and new outputs differ"
     else
       echo "-" > "$d/rss0"
     fi
