@@ -20,6 +20,7 @@
 #include "cli.h"
 #include "cli_opts.h"
 #include "cli_units.h"
+#include "run_ckpt.h"
 #include "run_scale.h"
 
 const char pd_cli_help_run[] = "run a fleet study (default: the embedded baseline study); HDF5, CSV, JSON, figures";
@@ -588,30 +589,68 @@ static double stop_metric(const pd_fleet_blocks *blk, const extra_pavements *xp)
     return pd_study_stop_metric(all, n);
 }
 
+/* The identity, range [first, next) and counters of a partial of this study. */
+static int part_info(pd_context *ctx, const pd_study *s, long first, long next, int ranks, double steps, double kern,
+                     double flops, double seconds, pd_partial_info *pi)
+{
+    memset(pi, 0, sizeof *pi);
+    pi->seed = s->seed;
+    pi->realizations = (uint64_t)s->realizations;
+    pi->first = (uint64_t)first;
+    pi->next = (uint64_t)next;
+    pi->has_rows = 1;
+    pi->ranks = ranks;
+    pi->vehicle_steps = steps;
+    pi->kernel_seconds = kern;
+    pi->flops = flops;
+    pi->seconds = seconds;
+    return pd_study_hash(ctx, s, &pi->study_hash);
+}
+
 /* Finish part as the partial results of [first, next) with the counters of that range and every
- * accumulator (rows included). */
-static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
-                       double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                       pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+ * accumulator (rows included, unless rows = 0: a checkpoint, whose rows are in its row files). */
+static int finish_part_rows(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
+                            int rows, double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                            pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
 {
     pd_partial_info pi;
-    memset(&pi, 0, sizeof pi);
-    pi.seed = s->seed;
-    pi.realizations = (uint64_t)s->realizations;
-    pi.first = (uint64_t)first;
-    pi.next = (uint64_t)next;
-    pi.has_rows = 1;
-    pi.ranks = ranks;
-    pi.vehicle_steps = steps;
-    pi.kernel_seconds = kern;
-    pi.flops = flops;
-    pi.seconds = seconds;
-    int rc = pd_study_hash(ctx, s, &pi.study_hash);
+    int rc = part_info(ctx, s, first, next, ranks, steps, kern, flops, seconds, &pi);
+    pi.has_rows = rows;
     pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
     pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
     int n = all_pavements(dmg, blk, xp, d, b);
     return rc ? rc
               : pd_partial_finish_n(part, &pi, st, (const pd_fleet_damage *const *)d, (const pd_fleet_blocks *const *)b, n);
+}
+
+static int finish_part(pd_context *ctx, const pd_study *s, pd_partial *part, long first, long next, int ranks,
+                       double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                       pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+{
+    return finish_part_rows(ctx, s, part, first, next, ranks, 1, steps, kern, flops, seconds, st, dmg, blk, xp);
+}
+
+/* --checkpoint at realization next (a block boundary): the rows since the last checkpoint into a new
+ * row file, then the checkpoint itself (the accumulators of [0, next) and the index of the row files)
+ * rewritten; the rows leave memory (docs/batch.md "Checkpoint and resume"). */
+static int write_checkpoint(pd_context *ctx, pd_run_ckpt *ck, const pd_study *s, pd_partial *part, long next,
+                            double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
+                            pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+{
+    int rc = PD_OK;
+    size_t len = 0;
+    if ((uint64_t)next > ck->last) {
+        pd_partial_info pi;
+        rc = part_info(ctx, s, (long)ck->last, next, 1, 0.0, 0.0, 0.0, 0.0, &pi);
+        if (!rc) rc = pd_partial_finish_rows(part, &pi);
+        const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+        if (!rc) rc = pd_run_ckpt_rows(ctx, ck, bytes, len, (uint64_t)next);
+        if (!rc) pd_partial_clear_rows(part);
+    }
+    if (!rc) rc = finish_part_rows(ctx, s, part, 0, next, 1, 0, steps, kern, flops, seconds, st, dmg, blk, xp);
+    const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+    if (!rc) rc = pd_run_ckpt_commit(ctx, ck, bytes, len);
+    return rc;
 }
 
 /* Encoded partial results (one finished part, or segments back to back) into the partial results
@@ -629,16 +668,84 @@ static int write_part(pd_context *ctx, const char *path, const unsigned char *by
     return pd_partial_write_file(ctx, path, bytes, len, &meta);
 }
 
-/* A rank > 0: the partial results of its range [first, next) to rank 0, or its failure rc with
- * the context's message (rank 0 reports it). */
-static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_partial *part, int rc, long first,
-                      long next, double steps, double kern, double flops, double seconds, const pd_fleet_stats *st,
-                      pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp)
+/* A rank > 0's rows on their way to rank 0 (docs/batch.md "Distributed runs"): every batch's rows,
+ * encoded as the rows of [from, next) (pd_partial_finish_rows), go at once into an unlinked
+ * temporary file in the output folder, each with its length before it; the rank keeps one batch in
+ * memory. */
+typedef struct rank_spill {
+    FILE *fp;   /* NULL until the first batch */
+    long from;  /* the first realization not yet spilled */
+    uint64_t bytes;
+} rank_spill;
+
+/* The rows of part (those of [sp->from, next)) to the spill file; part's rows cleared. */
+static int spill_rows(pd_context *ctx, const pd_study *s, const char *out_dir, const char *stem, int rank, pd_partial *part,
+                      rank_spill *sp, long next, char *err, size_t errlen)
 {
-    if (!rc) rc = finish_part(ctx, s, part, first, next, sc->ranks, steps, kern, flops, seconds, st, dmg, blk, xp);
+    if (next <= sp->from) return PD_OK;
+    if (!sp->fp) {
+        char path[1400];
+        int rc = pd_mkdir_p(ctx, out_dir);
+        if (rc) return rc;
+        snprintf(path, sizeof path, "%s/.%s.rank%d.XXXXXX", out_dir, stem, rank);
+        int fd = mkstemp(path);
+        if (fd < 0 || unlink(path) != 0 || !(sp->fp = fdopen(fd, "w+b"))) {
+            snprintf(err, errlen, "rank %d: cannot create its temporary rows file in %s: %s", rank, out_dir, strerror(errno));
+            if (fd >= 0 && !sp->fp) close(fd);
+            return PD_ERR_IO;
+        }
+    }
+    pd_partial_info pi;
+    int rc = part_info(ctx, s, sp->from, next, 1, 0.0, 0.0, 0.0, 0.0, &pi);
+    if (!rc) rc = pd_partial_finish_rows(part, &pi);
     size_t len = 0;
     const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
-    const char *msg = pd_context_last_error(ctx);
+    uint64_t n = (uint64_t)len;
+    if (!rc && (fwrite(&n, sizeof n, 1, sp->fp) != 1 || fwrite(bytes, 1, len, sp->fp) != len)) {
+        snprintf(err, errlen, "rank %d: writing its temporary rows file in %s failed: %s", rank, out_dir, strerror(errno));
+        rc = PD_ERR_IO;
+    }
+    if (!rc) {
+        pd_partial_clear_rows(part);
+        sp->from = next;
+        sp->bytes += sizeof n + len;
+    }
+    return rc;
+}
+
+/* A rank > 0: its spilled rows to rank 0, one message per batch, then the state of its range
+ * [first, next) without rows (a message of its own); or its failure rc with the context's message
+ * (err when set) instead of what is left (rank 0 reports it). The spill file is emptied. */
+static void send_part(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd_partial *part, rank_spill *sp, int rc,
+                      long first, long next, double steps, double kern, double flops, double seconds,
+                      const pd_fleet_stats *st, pd_fleet_damage *dmg, pd_fleet_blocks *blk, const extra_pavements *xp,
+                      char *err, size_t errlen)
+{
+    if (!rc && sp->fp) {
+        if (fflush(sp->fp) != 0 || fseek(sp->fp, 0, SEEK_SET) != 0) {
+            snprintf(err, errlen, "rank %d: reading back its temporary rows file failed: %s", sc->rank, strerror(errno));
+            rc = PD_ERR_IO;
+        }
+        for (uint64_t at = 0; !rc && at < sp->bytes;) {
+            uint64_t n = 0;
+            unsigned char *b = NULL;
+            if (fread(&n, sizeof n, 1, sp->fp) != 1 || n > sp->bytes - at || !(b = malloc(n ? (size_t)n : 1)) ||
+                fread(b, 1, (size_t)n, sp->fp) != (size_t)n) {
+                snprintf(err, errlen, "rank %d: reading back its temporary rows file failed", sc->rank);
+                rc = PD_ERR_IO;
+            } else if (pd_run_mpi_send(sc, 0, b, (size_t)n)) {
+                rc = PD_ERR_IO; /* the transport failed: rank 0 sees it too */
+            }
+            free(b);
+            at += sizeof n + n;
+        }
+        if (ftruncate(fileno(sp->fp), 0) != 0 || fseek(sp->fp, 0, SEEK_SET) != 0) rc = rc ? rc : PD_ERR_IO;
+        sp->bytes = 0;
+    }
+    if (!rc) rc = finish_part_rows(ctx, s, part, first, next, sc->ranks, 0, steps, kern, flops, seconds, st, dmg, blk, xp);
+    size_t len = 0;
+    const unsigned char *bytes = rc ? NULL : pd_partial_bytes(part, &len);
+    const char *msg = err && err[0] ? err : pd_context_last_error(ctx);
     if (rc) pd_run_mpi_send(sc, pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), msg,
                             strlen(msg) + 1);
     else pd_run_mpi_send(sc, 0, bytes, len);
@@ -656,7 +763,7 @@ static int merge_part(pd_context *ctx, const pd_study *s, const unsigned char *b
     pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
     pd_fleet_blocks *b[PD_STUDY_MAX_PAVEMENTS];
     int n = all_pavements(dmg, blk, xp, d, b);
-    if (!rc) rc = pd_partial_merge_n(ctx, bytes, len, st, d, b, n, res);
+    if (!rc) rc = pd_partial_merge_n(ctx, bytes, len, st, d, b, n, pi.has_rows ? res : NULL);
     if (!rc) {
         cnt[0] += pi.vehicle_steps;
         cnt[1] += pi.kernel_seconds;
@@ -672,6 +779,10 @@ static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd
                         size_t errlen)
 {
     int rc = PD_OK;
+    pd_fleet_damage *d[PD_STUDY_MAX_PAVEMENTS];
+    pd_fleet_blocks *bb[PD_STUDY_MAX_PAVEMENTS];
+    const int np = all_pavements(dmg, blk, xp, d, bb);
+    long from = -1, at = -1; /* the rows received from the current rank */
     for (int k = 1; k < sc->ranks && !rc; k++) {
         unsigned char *bytes = NULL;
         size_t len = 0;
@@ -684,7 +795,31 @@ static int gather_ranks(pd_context *ctx, pd_run_scale *sc, const pd_study *s, pd
             snprintf(err, errlen, "rank %d: %.900s", k, len ? (const char *)bytes : "failed");
             rc = status == PD_EXIT_INPUT ? PD_ERR_PARSE : PD_ERR_IO;
         } else {
-            rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, xp, res, cnt);
+            pd_partial_info pi;
+            rc = pd_partial_read_info(ctx, bytes, len, &pi);
+            if (!rc) rc = pd_partial_check(ctx, s, &pi, "the results of an MPI rank");
+            if (!rc && !pi.has_state) {
+                /* one batch of the rank's rows: appended, the next message awaited */
+                if (at >= 0 && (long)pi.first != at) {
+                    snprintf(err, errlen, "MPI: rank %d sent the rows of [%llu, %llu) after those up to %ld", k,
+                             (unsigned long long)pi.first, (unsigned long long)pi.next, at);
+                    rc = PD_ERR_IO;
+                }
+                if (!rc) rc = pd_partial_append_rows(ctx, bytes, len, d, np, res);
+                if (at < 0) from = (long)pi.first;
+                at = (long)pi.next;
+                free(bytes);
+                if (!rc) k--; /* the same rank again */
+                continue;
+            }
+            /* the rank's state (and rows, when it sent them with it): its rows must be those received */
+            if (!rc && !pi.has_rows && pi.next > pi.first && (at < 0 || from != (long)pi.first || at != (long)pi.next)) {
+                snprintf(err, errlen, "MPI: rank %d sent rows up to %ld for its part [%llu, %llu)", k, at,
+                         (unsigned long long)pi.first, (unsigned long long)pi.next);
+                rc = PD_ERR_IO;
+            }
+            if (!rc) rc = merge_part(ctx, s, bytes, len, "the results of an MPI rank", st, dmg, blk, xp, res, cnt);
+            at = from = -1;
         }
         free(bytes);
     }
@@ -748,8 +883,9 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                        "run only part K of N (whole statistics blocks) into DIR/STEM_shard_K_of_N.h5,\n"
                        "partial results for `pavedyn merge` (any scheduler, e.g. a Slurm job array)"),
         PD_CLI_PATH_OPT("--checkpoint", &sc->checkpoint, "FILE",
-                        "every --checkpoint-every T (default 60 s) at a block boundary: the state and\n"
-                        "rows so far into FILE (atomic); --resume FILE continues such a run exactly"),
+                        "every --checkpoint-every T (default 60 s) at a block boundary: the rows since\n"
+                        "the last one into FILE.rows.A-B (once), the state and their index into FILE\n"
+                        "(atomic); --resume FILE continues such a run exactly; removed after the run"),
         PD_CLI_STR_OPT("--checkpoint-every", &every, "T",
                        "checkpoint interval: a time with its unit or seconds (default 60 s)"),
         PD_CLI_PATH_OPT("--resume", &sc->resume, "FILE",
@@ -795,6 +931,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         return pd_cli_fail(PD_EXIT_FAIL, "run", "out of memory");
     }
     int code = PD_EXIT_OK, rc;
+    pd_run_resume ck_in; /* --resume: the checkpoint and its row files */
+    memset(&ck_in, 0, sizeof ck_in);
     char data_dir[1024] = "", study_file[1100];
     pd_ini *ini = NULL;
     rc = pd_cli_load_ini_or_default(ctx, "run", file, sets.v, sets.n, "baseline.ini (embedded)", pd_study_default_text(),
@@ -829,32 +967,15 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
     if (seed != UINT64_MAX) s->seed = seed;
     if (batch > 0) s->batch_size = batch;
     if (!stem) stem = s->name[0] ? s->name : "study";
-    unsigned char *ck_bytes = NULL; /* --resume: the checkpoint */
-    size_t ck_len = 0;
-    pd_partial_info ck_info;
-    memset(&ck_info, 0, sizeof ck_info);
+    if (sc->checkpoint && has_control(sc->checkpoint)) {
+        code = pd_cli_fail(PD_EXIT_INPUT, "run", "--checkpoint needs a file name without control characters");
+        goto done;
+    }
     if (sc->resume) {
-        /* refused before anything is written: not a checkpoint, another study or build */
-        pd_partial_meta meta;
-        rc = pd_partial_read_file(ctx, sc->resume, &ck_bytes, &ck_len, &meta);
-        if (!rc) rc = pd_partial_read_info(ctx, ck_bytes, ck_len, &ck_info);
-        if (!rc && strcmp(meta.kind, "checkpoint") != 0)
-            code = pd_cli_fail(PD_EXIT_INPUT, "run", "--resume %s: a %s, not a checkpoint of pavedyn run --checkpoint",
-                               sc->resume, meta.kind[0] ? meta.kind : "file of unknown kind");
-        else if (!rc) {
-            char what[1200];
-            snprintf(what, sizeof what, "checkpoint %s", sc->resume);
-            rc = pd_partial_check(ctx, s, &ck_info, what);
-            if (!rc && (ck_info.first != 0 || ck_info.next > (uint64_t)s->realizations))
-                code = pd_cli_fail(PD_EXIT_INPUT, "run", "--resume %s: realizations [%llu, %llu) do not start this run",
-                                   sc->resume, (unsigned long long)ck_info.first, (unsigned long long)ck_info.next);
-        }
-        if (rc) code = pd_cli_fail(rc == PD_ERR_NOMEM ? PD_EXIT_FAIL : PD_EXIT_INPUT, "run", "--resume: %s",
-                                   pd_context_last_error(ctx));
-        if (code) {
-            pd_partial_free_bytes(ctx, ck_bytes);
-            goto done;
-        }
+        /* refused before anything is written: not a checkpoint, another study or build, a row file
+         * missing, truncated or not the one the checkpoint recorded */
+        code = pd_run_resume_load(ctx, s, sc->resume, &ck_in);
+        if (code) goto done;
     }
     for (int k = 0; k < sc->nparts; k++) {
         /* pavedyn merge: every part of this study and build, before anything is written */
@@ -942,9 +1063,24 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                                 "left in place\n",
                         kept, out_dir, stem);
         }
+        pd_run_ckpt ck; /* --checkpoint FILE: its lock, row files and index */
+        memset(&ck, 0, sizeof ck);
+        if (!rc && root && sc->checkpoint) {
+            size_t removed = 0;
+            rc = pd_run_ckpt_begin(ctx, sc->checkpoint, sc->resume ? &ck_in : NULL, &ck, &removed, dir_err, sizeof dir_err);
+            if (rc == PD_ERR_BUSY)
+                snprintf(dir_err, sizeof dir_err, "--checkpoint %s: another running process checkpoints into it (%s)",
+                         sc->checkpoint, pd_context_last_error(ctx));
+            if (removed)
+                fprintf(stderr, "pavedyn run: removed %zu stale row file(s) %s.rows.* that no checkpoint lists (a killed "
+                                "checkpoint interval)\n",
+                        removed, sc->checkpoint);
+        }
         if (rc) {
             code = pd_cli_fail(pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), "run", "%s",
                                dir_err[0] ? dir_err : pd_context_last_error(ctx));
+            pd_run_ckpt_end(&ck, 0);
+            if (res) pd_results_abort(res);
             run_release(part, &xp, blk, dmg, st, f, b);
             if (!root) pd_run_mpi_send(sc, code, pd_context_last_error(ctx), strlen(pd_context_last_error(ctx)) + 1);
             else pd_run_mpi_abort(sc, code);
@@ -958,21 +1094,20 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
             t0 = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
         }
         double elapsed = 0.0, last_ck = 0.0;
-        if (!rc && ck_bytes) {
-            /* --resume: the checkpoint's rows into the outputs, its accumulators merged; on from its end */
+        char mpi_err[1100] = "";
+        if (!rc && sc->resume) {
+            /* --resume: the checkpoint's accumulators merged, the rows of its row files into the
+             * outputs (in index order); on from its end */
             pd_fleet_damage *dk[PD_STUDY_MAX_PAVEMENTS];
             pd_fleet_blocks *bk[PD_STUDY_MAX_PAVEMENTS];
             int nk = all_pavements(dmg, blk, &xp, dk, bk);
-            rc = pd_partial_merge_n(ctx, ck_bytes, ck_len, st, dk, bk, nk, res);
-            if (!rc && part) rc = pd_partial_add_rows_from(part, ck_bytes, ck_len);
-            first = (long)ck_info.next;
-            steps += ck_info.vehicle_steps;
-            kern += ck_info.kernel_seconds;
-            flops += ck_info.flops;
+            rc = pd_run_resume_apply(ctx, &ck_in, st, dk, bk, nk, res, mpi_err, sizeof mpi_err);
+            first = (long)ck_in.info.next;
+            steps += ck_in.info.vehicle_steps;
+            kern += ck_in.info.kernel_seconds;
+            flops += ck_in.info.flops;
         }
-        pd_partial_free_bytes(ctx, ck_bytes);
-        ck_bytes = NULL;
-        char mpi_err[1100] = "";
+        pd_run_resume_free(ctx, &ck_in);
         size_t cap = pd_fleet_batch_capacity(f);
         /* batches end on block boundaries (a block is then never split over two launches' ends) */
         long bs = pd_study_stats_block(s);
@@ -995,6 +1130,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         long done_total = s->realizations; /* realizations in the outputs */
         long progressed = 0;               /* realizations this process has run (the bar) */
         int sent = 0;                      /* a rank > 0 sent its rounds already (nothing left at the end) */
+        rank_spill spill = { NULL, first, 0 }; /* a rank > 0: its rows on their way to rank 0 */
+        const int spilling = sc->ranks > 1 && !root && !shard && part;
         unsigned char *segs = NULL;        /* --shard with --target-rse: the segments of the rounds */
         size_t nsegs = 0;
         for (int more = 1; more && !rc;) {
@@ -1011,6 +1148,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 if (hi > end) hi = end;
                 if (hi < lo) hi = lo;
             }
+            spill.from = lo;
             for (long next = lo; next < hi && !rc;) {
                 size_t n = (size_t)(hi - next) < cap ? (size_t)(hi - next) : cap;
                 const pd_realization_result *rr;
@@ -1036,17 +1174,14 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                 flops += rs.flops;
                 next += (long)n;
                 progressed += (long)n;
+                /* a rank > 0 keeps no rows: each batch's go to its spill file at once */
+                if (!rc && spilling) rc = spill_rows(ctx, s, out_dir, stem, sc->rank, part, &spill, next, mpi_err, sizeof mpi_err);
                 if (!rc && (next % bs == 0 || next == hi)) rc = pd_fleet_blocks_close(blk);
                 if (!rc && xp.n && (next % bs == 0 || next == hi)) rc = extra_close(&xp);
                 elapsed = now_since(t0);
                 if (!rc && sc->checkpoint && next < end && next % bs == 0 && elapsed - last_ck >= sc->checkpoint_every_s) {
-                    /* --checkpoint: every accumulator, the rows so far and the next index, atomically */
-                    rc = finish_part(ctx, s, part, 0, next, 1, steps, kern, flops, elapsed, st, dmg, blk, &xp);
-                    if (!rc) {
-                        size_t len = 0;
-                        const unsigned char *bytes = pd_partial_bytes(part, &len);
-                        rc = write_part(ctx, sc->checkpoint, bytes, len, "checkpoint", "", "", 0, 0);
-                    }
+                    /* --checkpoint: the interval's rows once, then every accumulator and the next index */
+                    rc = write_checkpoint(ctx, &ck, s, part, next, steps, kern, flops, elapsed, st, dmg, blk, &xp);
                     last_ck = elapsed;
                 }
                 if (bar) progress(root && sc->ranks > 1 && rounds ? next : progressed, span, elapsed, 0);
@@ -1075,7 +1210,8 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
                         }
                     }
                 } else {
-                    send_part(ctx, sc, s, part, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk, &xp);
+                    send_part(ctx, sc, s, part, &spill, rc, lo, hi, steps, kern, flops, elapsed, st, dmg, blk, &xp, mpi_err,
+                              sizeof mpi_err);
                     sent = 1;
                 }
                 /* the next round starts empty: its state and rows are sent on their own */
@@ -1156,9 +1292,12 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         }
         if (!root && !shard) {
             /* a rank > 0: its rows and accumulators to rank 0, or its failure (round by round: sent) */
-            if (!sent) send_part(ctx, sc, s, part, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk, &xp);
+            if (!sent)
+                send_part(ctx, sc, s, part, &spill, rc, first, end, steps, kern, flops, elapsed, st, dmg, blk, &xp, mpi_err,
+                          sizeof mpi_err);
             code = rc ? PD_EXIT_FAIL : PD_EXIT_OK;
         }
+        if (spill.fp) fclose(spill.fp);
         if (!root) {
             run_release(part, &xp, blk, dmg, st, f, b);
             goto done;
@@ -1248,6 +1387,9 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         if (!rc) rc = pd_results_commit(res, NULL, NULL);
         else pd_results_abort(res);
         res = NULL;
+        /* --checkpoint: once the outputs hold every row, the checkpoint and its row files go; after a
+         * failure they stay for --resume */
+        pd_run_ckpt_end(&ck, !rc);
         if (rc) {
             if (bar) fputc('\n', stderr);
             code = pd_cli_fail(pd_cli_exit_for(rc) == PD_EXIT_OK ? PD_EXIT_FAIL : pd_cli_exit_for(rc), "run", "%s",
@@ -1309,6 +1451,7 @@ static int run_main(int argc, char **argv, pd_run_scale *sc)
         run_release(part, &xp, blk, dmg, st, f, b);
     }
 done:
+    pd_run_resume_free(ctx, &ck_in);
     pd_ini_destroy(ini);
     free(s);
     pd_context_destroy(ctx);
