@@ -36,11 +36,7 @@
 #define ROWS_PEAKS 64   /* rows per chunk (peaks): G is built once per step for them; tracking stays in L2 */
 #define ROWS_RAINFLOW 8 /* rainflow keeps whole histories: fewer rows per chunk */
 /* tracking arrays per row: the peaks (bottom, top), their steps, the peak deflection; then per
- * owner axle (the axle nearest to the point at the step) its own peaks and steps. During the
- * steps the first four hold the running peaks of each point's current owner (the only arrays the
- * kernel touches: 4 P doubles per row, so a chunk's tracking stays in L2); run_chunk moves them
- * into the owner's arrays when a point changes owner (a few points per step) and at the end;
- * polish_rows then writes the final peaks there. */
+ * owner axle (the axle nearest to the point at the step) its own peaks and steps */
 #define NTRK (5 + 4 * PD_MAX_AXLES)
 
 /* Interpolation of one axle at one position: influence stations (gi, gw) and force stations
@@ -74,8 +70,6 @@ struct pd_damage_workspace {
     pos_w *pw;                /* [K][NM][A] */
     unsigned char *pw_ok;     /* [K][NM] */
     size_t cap_pw, cap_pwok;
-    size_t *own;              /* [P] each point's current owner slot in run_chunk's steps */
-    size_t cap_own;
     double *rref;             /* [rows] the row's largest sampled stress */
     double *pl;               /* [15][rows] refinement of one point in every row (polish_rows) */
     size_t *pl_idx;           /* [5][rows] */
@@ -134,7 +128,6 @@ void pd_damage_workspace_destroy(pd_damage_workspace *w)
     pd_free(ctx, w->mu);
     pd_free(ctx, w->pw);
     pd_free(ctx, w->pw_ok);
-    pd_free(ctx, w->own);
     pd_free(ctx, w);
 }
 
@@ -211,7 +204,6 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         size_t nm = 2 * p->stride * p->refine + 1;
         if (grow(ctx, (void **)&w->pw, &w->cap_pw, K * nm * PD_MAX_AXLES, sizeof *w->pw)) return PD_ERR_NOMEM;
         if (grow(ctx, (void **)&w->pw_ok, &w->cap_pwok, K * nm, sizeof *w->pw_ok)) return PD_ERR_NOMEM;
-        if (grow(ctx, (void **)&w->own, &w->cap_own, p->P, sizeof *w->own)) return PD_ERR_NOMEM;
         memset(w->pw_ok, 0, K * nm);
     }
     if (rainflow) {
@@ -494,12 +486,7 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
     const double *restrict tx = p->s0t, *restrict ty = p->s0t + P, *restrict tt = p->s0t + 2 * P;
     double *restrict sv = w->buf + 4 * P;
     const double kk = (double)k;
-    /* the running peaks of every point's current owner axle (T_PKB .. T_KT during the steps;
-     * run_chunk moves them to the owner's arrays when the owner changes) */
-    double *restrict pkb = TRK(w, P, r, T_PKB), *restrict pkt = TRK(w, P, r, T_PKT);
-    double *restrict kb = TRK(w, P, r, T_KB), *restrict kt = TRK(w, P, r, T_KT);
-    (void)A;
-    (void)seg;
+    /* points sorted by x: axle a owns the points [seg[a], seg[a + 1]) nearest to it */
     if (p->s0_antisym) {
         /* top = -bottom in every component (s0t = -s0b, and a mechanical load's top components are
          * the negatives of the bottom ones): xt = fl(-bx - ox) = -fl(bx + ox) = -xb, likewise yt
@@ -507,29 +494,36 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
          * the general form below is the same number on both surfaces; mt = 0.5 (xt + yt) = -mb
          * and s1t = fl(-mb + sq) = fl(sq - mb). One square root per point instead of two, every
          * value bitwise the general form's (a zero's sign cannot reach s1: sq >= +0). */
-        if (rainflow) {
+        for (size_t a = 0; a < A; a++) {
+            double *restrict pkb = TRK(w, P, r, T_O(a, 0)), *restrict pkt = TRK(w, P, r, T_O(a, 1));
+            double *restrict kb = TRK(w, P, r, T_O(a, 2)), *restrict kt = TRK(w, P, r, T_O(a, 3));
+            if (rainflow) {
 #pragma omp simd
-            for (size_t i = 0; i < P; i++) {
-                double s1b, s1t;
-                principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
-                track_peak(pkb, kb, i, s1b, kk);
-                track_peak(pkt, kt, i, s1t, kk);
-                sv[i] = s1b;
-                sv[P + i] = s1t;
-            }
-        } else { /* peaks: no history to keep */
+                for (size_t i = seg[a]; i < seg[a + 1]; i++) {
+                    double s1b, s1t;
+                    principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
+                    track_peak(pkb, kb, i, s1b, kk);
+                    track_peak(pkt, kt, i, s1t, kk);
+                    sv[i] = s1b;
+                    sv[P + i] = s1t;
+                }
+            } else { /* peaks: no history to keep */
 #pragma omp simd
-            for (size_t i = 0; i < P; i++) {
-                double s1b, s1t;
-                principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
-                track_peak(pkb, kb, i, s1b, kk);
-                track_peak(pkt, kt, i, s1t, kk);
+                for (size_t i = seg[a]; i < seg[a + 1]; i++) {
+                    double s1b, s1t;
+                    principal_antisym(bx[i] + ox[i], by[i] + oy[i], bt[i] + oz[i], &s1b, &s1t);
+                    track_peak(pkb, kb, i, s1b, kk);
+                    track_peak(pkt, kt, i, s1t, kk);
+                }
             }
         }
-    } else {
+    } else
+    for (size_t a = 0; a < A; a++) {
+        double *restrict pkb = TRK(w, P, r, T_O(a, 0)), *restrict pkt = TRK(w, P, r, T_O(a, 1));
+        double *restrict kb = TRK(w, P, r, T_O(a, 2)), *restrict kt = TRK(w, P, r, T_O(a, 3));
         /* elementwise selects only (no reductions): the loop vectorizes under strict IEEE */
 #pragma omp simd
-        for (size_t i = 0; i < P; i++) {
+        for (size_t i = seg[a]; i < seg[a + 1]; i++) {
             double xb = bx[i] + ox[i], yb = by[i] + oy[i], zb = bt[i] + oz[i];
             double xt = tx[i] - ox[i], yt = ty[i] - oy[i], zt = tt[i] - oz[i];
             double db = 0.5 * (xb - yb), dt = 0.5 * (xt - yt);
@@ -901,23 +895,6 @@ static void tap_step(const pd_damage_plan *p, const pd_damage_workspace *w, cons
     }
 }
 
-/* Move point i's running peaks of row r (T_PKB .. T_KT) into owner slot q's arrays (the larger
- * peak wins, the earlier step on a tie: as if the owner's arrays had been updated in place) and
- * restart them. */
-static void flush_owner(pd_damage_workspace *w, size_t P, size_t r, size_t q, size_t i)
-{
-    for (int top = 0; top < 2; top++) {
-        double *cp = TRK(w, P, r, T_PKB + top), *ck = TRK(w, P, r, T_KB + top);
-        double *op = TRK(w, P, r, T_O(q, top)), *ok = TRK(w, P, r, T_O(q, top + 2));
-        if (cp[i] > op[i]) {
-            op[i] = cp[i];
-            ok[i] = ck[i];
-        }
-        cp[i] = -HUGE_VAL;
-        ck[i] = -HUGE_VAL;
-    }
-}
-
 static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dyn, double *point_static,
                      pd_damage_accum *acc)
 {
@@ -934,7 +911,7 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
     w->ntrk = (size_t)T_OWN + 4 * A;
     for (size_t r = 0; r < nrow; r++) {
         for (int t = 0; t < (int)w->ntrk; t++) {
-            double *a = TRK(w, P, r, t), v = -HUGE_VAL; /* the current-owner arrays (T_PKB .. T_KT) start as an owner's */
+            double *a = TRK(w, P, r, t), v = (t == T_KB || t == T_KT) ? 0.0 : -HUGE_VAL;
             for (size_t i = 0; i < P; i++) a[i] = v;
         }
         size_t hi = r < ndyn ? r / (npass ? npass : 1) : r - ndyn;
@@ -957,8 +934,6 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
             ord[q] = ord[q - 1];
             ord[q - 1] = t;
         }
-    size_t *own = w->own;
-    for (size_t i = 0; i < P; i++) own[i] = (size_t)-1;
     for (size_t k = 0; k < K; k++) {
         for (size_t a = 0; a < A; a++) {
             double x = (double)k * p->dstep - b->axle_offset_m[a];
@@ -1015,14 +990,6 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
             sg[q + 1] = lo;
         }
         sg[A] = P;
-        /* points whose owner slot changed: their current peaks go to the old owner's arrays */
-        for (size_t q = 0; q < A; q++)
-            for (size_t i = sg[q]; i < sg[q + 1]; i++) {
-                if (own[i] == q) continue;
-                if (own[i] != (size_t)-1)
-                    for (size_t r = 0; r < nrow; r++) flush_owner(w, P, r, own[i], i);
-                own[i] = q;
-            }
         double t0 = now_s();
         trows += t0 - tr0;
         for (size_t r = 0; r < nrow; r++) row_kernel(p, w, r, k, K, C, Cs, rainflow, A, sg);
@@ -1030,9 +997,6 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
         if (c->tap) tap_step(p, w, c, k, Cs);
         w->st.flops += (double)nrow * flops_row_step(p, Cs);
     }
-    for (size_t i = 0; i < P; i++)
-        if (own[i] != (size_t)-1)
-            for (size_t r = 0; r < nrow; r++) flush_owner(w, P, r, own[i], i);
     w->st.seconds_gemm += tk;
     w->st.seconds_rows += trows;
     double tp0 = now_s();
