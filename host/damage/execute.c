@@ -45,6 +45,8 @@ typedef struct {
     long gi, fi;
     double gw[4], fw[4];
     long fsd[4], fsm[4]; /* force stations fi - 1 + q split by station_split */
+    long fo[4];          /* their element offsets in a history's forces from slab pass 0's (row_forces) */
+    long sdlo, sdhi;     /* the least and largest fsd */
     int on;              /* axle_on */
 } pos_w;
 
@@ -71,7 +73,7 @@ struct pd_damage_workspace {
     unsigned char *pw_ok;     /* [K][NM] */
     size_t cap_pw, cap_pwok;
     double *rref;             /* [rows] the row's largest sampled stress */
-    double *pl;               /* [15][rows] refinement of one point in every row (polish_rows) */
+    double *pl;               /* [10][rows] refinement of one point in every row (polish_rows) */
     size_t *pl_idx;           /* [5][rows] */
     size_t *order;            /* [n] */
     double *mu;               /* [n] */
@@ -190,7 +192,7 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         w->row_pass = pd_malloc(ctx, r * sizeof *w->row_pass);
         w->row_mu = pd_malloc(ctx, r * sizeof *w->row_mu);
         w->rref = pd_malloc(ctx, r * sizeof *w->rref);
-        w->pl = pd_malloc(ctx, 15 * r * sizeof *w->pl);
+        w->pl = pd_malloc(ctx, 10 * r * sizeof *w->pl);
         w->pl_idx = pd_malloc(ctx, 5 * r * sizeof *w->pl_idx);
         if (!w->rref || !w->pl || !w->pl_idx || !w->F || !w->G || !w->trk || !w->dmg || !w->rowmax || !w->wmax || !w->rowstep || !w->buf || !w->row_h ||
             !w->row_pass || !w->row_mu) {
@@ -560,6 +562,12 @@ static const pos_w *pos_weights(const pd_damage_plan *p, pd_damage_workspace *w,
             grid_pos(xa, p->dsi, &e[a].gi, e[a].gw);
             grid_pos(xa, p->ds, &e[a].fi, e[a].fw);
             for (int q = 0; q < 4; q++) station_split(g, e[a].fi - 1 + q, &e[a].fsd[q], &e[a].fsm[q]);
+            e[a].sdlo = e[a].sdhi = e[a].fsd[0];
+            for (int q = 0; q < 4; q++) {
+                e[a].fo[q] = (e[a].fsd[q] * (long)g->A + (long)a) * (long)g->ns + e[a].fsm[q];
+                if (e[a].fsd[q] < e[a].sdlo) e[a].sdlo = e[a].fsd[q];
+                if (e[a].fsd[q] > e[a].sdhi) e[a].sdhi = e[a].fsd[q];
+            }
             e[a].on = axle_on(p, e[a].gi, e[a].gw);
         }
         w->pw_ok[slot] = 1;
@@ -580,57 +588,122 @@ static double row_force(const pd_damage_workspace *w, const pd_damage_batch *b, 
     return f;
 }
 
+/* Row r's forces of the axles on[0..non) at the position e, into f[q * fs] (q = 0 .. non - 1):
+ * row_force's values. A dynamic row whose 4 stencil slabs pass + fsd all hold data needs no clamp:
+ * the element of station_force is then forces + pass A ns + fo[q], and the terms of zero weight
+ * can be summed too (forces are finite, check_batch: fw x F = +-0 then, and f, which starts at
+ * +0 and is a sum of products, is never -0, so f + (+-0) = f), which makes the sum branch-free;
+ * other rows and positions take row_force. */
+static void row_forces(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, size_t r,
+                       const pos_w *e, const size_t *on, size_t non, double *f, size_t fs)
+{
+    const long h = w->row_h[r], pass = w->row_pass[r], slabs = (long)g->slabs;
+    if (pass < 0) {
+        for (size_t q = 0; q < non; q++) f[q * fs] = b->static_n[(size_t)h * g->A + on[q]];
+        return;
+    }
+    const double *fb = b->forces_n[h] + (size_t)pass * g->A * g->ns;
+    for (size_t q = 0; q < non; q++) {
+        const pos_w *ea = &e[on[q]];
+        if (pass + ea->sdlo >= 0 && pass + ea->sdhi < slabs) {
+            double v = 0.0;
+            for (int s = 0; s < 4; s++) v += ea->fw[s] * fb[ea->fo[s]];
+            f[q * fs] = v;
+        } else {
+            f[q * fs] = row_force(w, b, g, r, on[q], ea);
+        }
+    }
+}
+
 /* Major principal stress of rows rows[0..n) at point i and surface `top` with the steer axle at
  * x = k dstep + m dsi: per row the sum over the axles on the model, the wheel-path offsets j, j + 1
  * (weights 1 - mu, mu) and the 4 cubic stencil stations of force x weight x influence, in that
- * order; the influence values are read once for all the rows. fe, a3: scratch [n], [4][n]. */
+ * order (term by term: c = (force x bracket weight) x stencil weight, then sum += c x influence,
+ * from +0). The stencil terms (their weights and influence values) are the same for every row:
+ * they are gathered once per call; the rows are then taken PSR_B at a time, side by side in SIMD
+ * lanes, their sums in registers (each lane's operations and their order are those of the row
+ * alone: lanes are independent), and (4.12) on each lane with the expression of
+ * pd_slab_principal (same operations, so the same value). */
+#define PSR_B 4
+#define PSR_NT (2 * 4 * PD_MAX_AXLES) /* terms: axles x wheel-path offsets x stencil stations */
 static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
                               const run_geo *g, size_t j, const size_t *rows, size_t n, size_t i, int top, size_t k,
-                              long m, double *fe, double *a3, double *out)
+                              long m, double *out)
 {
-    size_t P = p->P, R = p->R, per = p->n_st * R;
+    const size_t P = p->P, R = p->R, per = p->n_st * R, nside = g->nside;
     const pos_w *e = pos_weights(p, w, b, g, k, m);
-    double *ax = a3, *ay = a3 + n, *az = a3 + 2 * n;
-    for (size_t t = 0; t < 3 * n; t++) a3[t] = 0.0;
+    double v0[PSR_NT], v1[PSR_NT], v2[PSR_NT], wq[PSR_NT];
+    unsigned char tf[PSR_NT]; /* the term's (axle, offset) column of fe */
+    size_t on[PD_MAX_AXLES], non = 0, nt = 0;
     for (size_t a = 0; a < g->A; a++) {
         if (!e[a].on) continue;
-        const long gi = e[a].gi;
-        const double *gw = e[a].gw;
-        /* the axle's force in every row, once for both wheel-path offsets (fa: scratch after a3) */
-        double *fa = a3 + 3 * n;
-        for (size_t t = 0; t < n; t++) fa[t] = row_force(w, b, g, rows[t], a, &e[a]);
-        for (size_t s = 0; s < g->nside; s++) {
-            for (size_t t = 0; t < n; t++) {
-                double f = fa[t], mu = w->row_mu[rows[t]];
-                fe[t] = g->nside == 1 ? f : (s ? mu * f : (1.0 - mu) * f);
-            }
+        for (size_t s = 0; s < nside; s++) {
             const double *Aj = p->A + (j + s) * per + i;
             for (int q4 = 0; q4 < 4; q4++) {
-                long st = gi - 1 + q4;
-                if (gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
+                long st = e[a].gi - 1 + q4;
+                if (e[a].gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
                 const double *row = Aj + (size_t)st * R;
-                const double v0 = row[0], v1 = row[P], v2 = row[2 * P], wq = gw[q4];
-                for (size_t t = 0; t < n; t++) {
-                    const double c = fe[t] * wq;
-                    ax[t] += c * v0;
-                    ay[t] += c * v1;
-                    az[t] += c * v2;
-                }
+                v0[nt] = row[0];
+                v1[nt] = row[P];
+                v2[nt] = row[2 * P];
+                wq[nt] = e[a].gw[q4];
+                tf[nt] = (unsigned char)(non * nside + s);
+                nt++;
             }
         }
+        on[non++] = a;
     }
-    for (size_t t = 0; t < n; t++) {
-        double sx, sy, sz;
-        if (top) {
-            sx = p->s0t[i] - ax[t];
-            sy = p->s0t[P + i] - ay[t];
-            sz = p->s0t[2 * P + i] - az[t];
-        } else {
-            sx = p->s0b[i] + ax[t];
-            sy = p->s0b[P + i] + ay[t];
-            sz = p->s0b[2 * P + i] + az[t];
+    const double s0x = top ? p->s0t[i] : p->s0b[i], s0y = top ? p->s0t[P + i] : p->s0b[P + i],
+                 s0z = top ? p->s0t[2 * P + i] : p->s0b[2 * P + i];
+    for (size_t t0 = 0; t0 < n; t0 += PSR_B) {
+        const size_t nb = n - t0 < PSR_B ? n - t0 : PSR_B;
+        /* fe[column][lane]: the row's axle force times the bracket weight of the offset */
+        double fe[2 * PD_MAX_AXLES][PSR_B];
+        for (size_t u = 0; u < PSR_B; u++) {
+            if (u >= nb) { /* idle lane */
+                for (size_t q = 0; q < non * nside; q++) fe[q][u] = 0.0;
+                continue;
+            }
+            const size_t r = rows[t0 + u];
+            const double mu = w->row_mu[r];
+            if (nside == 1) {
+                row_forces(w, b, g, r, e, on, non, &fe[0][u], PSR_B);
+                continue;
+            }
+            double fa[PD_MAX_AXLES];
+            row_forces(w, b, g, r, e, on, non, fa, 1);
+            for (size_t qa = 0; qa < non; qa++) {
+                fe[2 * qa][u] = (1.0 - mu) * fa[qa];
+                fe[2 * qa + 1][u] = mu * fa[qa];
+            }
         }
-        pd_slab_principal(sx, sy, sz, &out[t], NULL);
+        double ax[PSR_B], ay[PSR_B], az[PSR_B];
+        for (int u = 0; u < PSR_B; u++) ax[u] = ay[u] = az[u] = 0.0;
+        for (size_t q = 0; q < nt; q++) {
+            const double *fq = fe[tf[q]];
+            const double wv = wq[q], g0 = v0[q], g1 = v1[q], g2 = v2[q];
+            for (int u = 0; u < PSR_B; u++) {
+                const double c = fq[u] * wv;
+                ax[u] += c * g0;
+                ay[u] += c * g1;
+                az[u] += c * g2;
+            }
+        }
+        for (size_t u = 0; u < nb; u++) {
+            double sx, sy, sz;
+            if (top) {
+                sx = s0x - ax[u];
+                sy = s0y - ay[u];
+                sz = s0z - az[u];
+            } else {
+                sx = s0x + ax[u];
+                sy = s0y + ay[u];
+                sz = s0z + az[u];
+            }
+            /* (4.12), written as pd_slab_principal writes it */
+            const double c = 0.5 * (sx + sy), rr = sqrt(0.25 * (sx - sy) * (sx - sy) + sz * sz);
+            out[t0 + u] = c + rr;
+        }
     }
 }
 
@@ -643,17 +716,17 @@ static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, c
  * vehicle step of the sampled one), then takes the vertex of the parabola through the local
  * maximum and its neighbours. The rows climb side by side: those that ask for the same station
  * are evaluated together (point_stress_rows); each row's sequence of values and decisions is
- * that of a row climbing alone. sc: scratch [10][n]; ix: [3][n]; out: [n]. */
+ * that of a row climbing alone. sc: scratch [5][n]; ix: [3][n]; out: [n]. */
 static void polish_group(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
                          const run_geo *g, size_t j, const size_t *grp, size_t n, size_t i, int top, size_t k0,
                          const double *v, double *sc, size_t *ix, double *out)
 {
     long lim = (long)(p->stride * p->refine);
-    double *sm = sc, *sp = sc + n, *s0 = sc + 2 * n, *mm = sc + 3 * n, *dir = sc + 4 * n, *fe = sc + 5 * n;
+    double *sm = sc, *sp = sc + n, *s0 = sc + 2 * n, *mm = sc + 3 * n, *dir = sc + 4 * n;
     double *nx = out; /* the climb's new values land in out until the end */
     size_t *act = ix, *sub = ix + n, *rows = ix + 2 * n;
-    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, -1, fe, fe + n, sm);
-    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, 1, fe, fe + n, sp);
+    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, -1, sm);
+    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, 1, sp);
     for (size_t t = 0; t < n; t++) {
         s0[t] = v[t];
         mm[t] = 0.0;
@@ -686,7 +759,7 @@ static void polish_group(const pd_damage_plan *p, pd_damage_workspace *w, const 
                 }
             }
             na = keep;
-            point_stress_rows(p, w, b, g, j, rows, ns, i, top, k0, target, fe, fe + ns, nx);
+            point_stress_rows(p, w, b, g, j, rows, ns, i, top, k0, target, nx);
             for (size_t u = 0; u < ns; u++) {
                 size_t t = sub[u];
                 if (dir[t] > 0.0) {
@@ -745,7 +818,7 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
     /* per row: refined peak, its step, the best sample's step; per group member: the sampled value and
      * the refined one; then polish_group's scratch */
     double *o_out = w->pl, *o_ok = w->pl + nrow, *o_bk = w->pl + 2 * nrow, *o_v = w->pl + 3 * nrow,
-           *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [10][nrow] */
+           *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [5][nrow] */
     size_t *cand = w->pl_idx, *grp = w->pl_idx + nrow;
     for (int top = 0; top < 2; top++)
         for (size_t i = 0; i < P; i++) {
