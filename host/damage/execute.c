@@ -38,6 +38,7 @@
 /* tracking arrays per row: the peaks (bottom, top), their steps, the peak deflection; then per
  * owner axle (the axle nearest to the point at the step) its own peaks and steps */
 #define NTRK (5 + 4 * PD_MAX_AXLES)
+#define PL_BLK 8 /* points per block of polish_rows' candidate pass (one cache line of a tracking array) */
 
 /* Interpolation of one axle at one position: influence stations (gi, gw) and force stations
  * (fi, fw), cubic convolution (grid_pos). */
@@ -73,8 +74,9 @@ struct pd_damage_workspace {
     unsigned char *pw_ok;     /* [K][NM] */
     size_t cap_pw, cap_pwok;
     double *rref;             /* [rows] the row's largest sampled stress */
-    double *pl;               /* [10][rows] refinement of one point in every row (polish_rows) */
+    double *pl;               /* [10 + 2 PL_BLK][rows] refinement of one point in every row (polish_rows) */
     size_t *pl_idx;           /* [5][rows] */
+    unsigned char *pl_need;   /* [PL_BLK][PD_MAX_AXLES][rows] polish_rows' candidate flags */
     size_t *order;            /* [n] */
     double *mu;               /* [n] */
     pd_damage_ws_stats st;
@@ -109,8 +111,10 @@ static void ws_free_bufs(pd_damage_workspace *w)
     pd_free(ctx, w->rref);
     pd_free(ctx, w->pl);
     pd_free(ctx, w->pl_idx);
+    pd_free(ctx, w->pl_need);
     w->rref = w->pl = NULL;
     w->pl_idx = NULL;
+    w->pl_need = NULL;
     w->F = w->G = w->trk = w->dmg = w->rowmax = w->wmax = w->buf = w->row_mu = NULL;
     w->rowstep = w->row_h = w->row_pass = NULL;
     w->cap_rows = w->cap_C = 0;
@@ -192,9 +196,10 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         w->row_pass = pd_malloc(ctx, r * sizeof *w->row_pass);
         w->row_mu = pd_malloc(ctx, r * sizeof *w->row_mu);
         w->rref = pd_malloc(ctx, r * sizeof *w->rref);
-        w->pl = pd_malloc(ctx, 10 * r * sizeof *w->pl);
+        w->pl = pd_malloc(ctx, (10 + 2 * PL_BLK) * r * sizeof *w->pl);
         w->pl_idx = pd_malloc(ctx, 5 * r * sizeof *w->pl_idx);
-        if (!w->rref || !w->pl || !w->pl_idx || !w->F || !w->G || !w->trk || !w->dmg || !w->rowmax || !w->wmax || !w->rowstep || !w->buf || !w->row_h ||
+        w->pl_need = pd_malloc(ctx, PL_BLK * PD_MAX_AXLES * r * sizeof *w->pl_need);
+        if (!w->rref || !w->pl || !w->pl_idx || !w->pl_need || !w->F || !w->G || !w->trk || !w->dmg || !w->rowmax || !w->wmax || !w->rowstep || !w->buf || !w->row_h ||
             !w->row_pass || !w->row_mu) {
             ws_free_bufs(w);
             return PD_ERR_NOMEM;
@@ -804,83 +809,133 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
 {
     size_t P = p->P, K = g->K, A = g->A;
     for (size_t r = 0; r < nrow; r++) {
-        /* the row's largest sampled stress (always refined: the reported peak) */
-        double rmax = -HUGE_VAL;
+        /* the row's largest sampled stress (always refined: the reported peak); only compared with
+         * (>=), so four partial maxima serve (stresses are finite: the same maximum, up to the sign
+         * of a zero, which no comparison sees) */
+        double rm[4] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
         for (size_t a = 0; a < A; a++)
             for (int top = 0; top < 2; top++) {
                 const double *pk = TRK(w, P, r, T_O(a, top));
-                for (size_t i = 0; i < P; i++) rmax = pk[i] > rmax ? pk[i] : rmax;
+                size_t i = 0;
+                for (; i + 4 <= P; i += 4)
+                    for (int u = 0; u < 4; u++) rm[u] = pk[i + (size_t)u] > rm[u] ? pk[i + (size_t)u] : rm[u];
+                for (; i < P; i++) rm[0] = pk[i] > rm[0] ? pk[i] : rm[0];
             }
-        w->rref[r] = rmax;
+        double rmax = rm[0] > rm[1] ? rm[0] : rm[1], rmax2 = rm[2] > rm[3] ? rm[2] : rm[3];
+        w->rref[r] = rmax > rmax2 ? rmax : rmax2;
         w->rowmax[r] = -HUGE_VAL;
         w->rowstep[r] = -1;
     }
     /* per row: refined peak, its step, the best sample's step; per group member: the sampled value and
-     * the refined one; then polish_group's scratch */
+     * the refined one; then polish_group's scratch; the candidate pass's best samples and their steps */
     double *o_out = w->pl, *o_ok = w->pl + nrow, *o_bk = w->pl + 2 * nrow, *o_v = w->pl + 3 * nrow,
            *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [5][nrow] */
+    double *c_best = w->pl + 10 * nrow, *c_bk = c_best + PL_BLK * nrow; /* [PL_BLK][nrow] */
+    unsigned char *c_need = w->pl_need;                                  /* [PL_BLK][A][nrow] */
     size_t *cand = w->pl_idx, *grp = w->pl_idx + nrow;
     for (int top = 0; top < 2; top++)
-        for (size_t i = 0; i < P; i++) {
-            const double s0 = top ? p->s0pt[i] : p->s0pb[i];
-            /* the sampled peak of every owner axle is a candidate: a step of the vehicle can sample
-             * a footprint's sharp peak up to a third low (docs/damage.md), so the largest sample
-             * need not belong to the largest peak */
+        for (size_t i0 = 0; i0 < P; i0 += PL_BLK) {
+            const size_t ni = P - i0 < PL_BLK ? P - i0 : PL_BLK;
+            /* candidate pass over the tracking arrays in their order (PL_BLK points of a row are one
+             * cache line): per point and row the largest sample over the owner axles and its step
+             * (the first axle's among equals), and per axle whether its sample is a candidate: one
+             * that could still do damage or carry the row's peak (need), and whose reach is not below
+             * the row's best sample (reach < best implies reach < the refined best, which only grows:
+             * the refinement loop below would skip it) */
             for (size_t r = 0; r < nrow; r++) {
-                double best = -HUGE_VAL, bk = 0.0;
+                double bb[PL_BLK], kb[PL_BLK];
+                for (size_t u = 0; u < ni; u++) {
+                    bb[u] = -HUGE_VAL;
+                    kb[u] = 0.0;
+                }
                 for (size_t a = 0; a < A; a++) {
-                    double v = TRK(w, P, r, T_O(a, top))[i];
-                    if (v > best) {
-                        best = v;
-                        bk = TRK(w, P, r, T_O(a, top + 2))[i];
+                    const double *pk = TRK(w, P, r, T_O(a, top)) + i0, *ks = TRK(w, P, r, T_O(a, top + 2)) + i0;
+                    if (ni == PL_BLK) { /* a whole block: selects of fixed length (no masked loads) */
+                        for (size_t u = 0; u < PL_BLK; u++) {
+                            const int nw = pk[u] > bb[u];
+                            kb[u] = nw ? ks[u] : kb[u];
+                            bb[u] = nw ? pk[u] : bb[u];
+                        }
+                    } else {
+                        for (size_t u = 0; u < ni; u++)
+                            if (pk[u] > bb[u]) {
+                                bb[u] = pk[u];
+                                kb[u] = ks[u];
+                            }
                     }
                 }
-                o_out[r] = best;
-                o_ok[r] = o_bk[r] = bk;
+                for (size_t u = 0; u < ni; u++) {
+                    c_best[u * nrow + r] = bb[u];
+                    c_bk[u * nrow + r] = kb[u];
+                }
+                for (size_t a = 0; a < A; a++) {
+                    const double *pk = TRK(w, P, r, T_O(a, top)) + i0;
+                    for (size_t u = 0; u < ni; u++) {
+                        const double v = pk[u], s0 = top ? p->s0pt[i0 + u] : p->s0pb[i0 + u];
+                        int c = 0;
+                        if (v > -HUGE_VAL) {
+                            double reach = v + 0.5 * fabs(v - s0), sr = reach / p->mr;
+                            c = !(reach < bb[u]) &&
+                                (reach >= w->rref[r] || (!surely_unlimited(&p->opt.fatigue, sr) &&
+                                                         isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr))));
+                        }
+                        c_need[(u * A + a) * nrow + r] = (unsigned char)c;
+                    }
+                }
             }
-            /* refine the candidates that could still do damage or carry the row's peak, axle by axle
-             * (in each row in axle order, as a row alone would); the rows whose candidate sits at the
-             * same step are evaluated together around it */
-            for (size_t a = 0; a < A; a++) {
-                size_t nc = 0;
+            for (size_t u = 0; u < ni; u++) {
+                const size_t i = i0 + u;
+                const double s0 = top ? p->s0pt[i] : p->s0pb[i];
+                /* the sampled peak of every owner axle is a candidate: a step of the vehicle can sample
+                 * a footprint's sharp peak up to a third low (docs/damage.md), so the largest sample
+                 * need not belong to the largest peak */
                 for (size_t r = 0; r < nrow; r++) {
-                    double v = TRK(w, P, r, T_O(a, top))[i];
-                    if (!(v > -HUGE_VAL)) continue;
-                    double reach = v + 0.5 * fabs(v - s0), sr = reach / p->mr;
-                    int need = reach >= w->rref[r] ||
-                               (!surely_unlimited(&p->opt.fatigue, sr) && isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr)));
-                    if (!need || reach < o_out[r]) continue;
-                    cand[nc++] = r;
+                    o_out[r] = c_best[u * nrow + r];
+                    o_ok[r] = o_bk[r] = c_bk[u * nrow + r];
                 }
-                while (nc) {
-                    /* the group of the first candidate's step */
-                    size_t k0 = (size_t)TRK(w, P, cand[0], T_O(a, top + 2))[i], ng = 0, keep = 0;
-                    for (size_t t = 0; t < nc; t++) {
-                        size_t r = cand[t];
-                        if ((size_t)TRK(w, P, r, T_O(a, top + 2))[i] == k0) grp[ng++] = r;
-                        else cand[keep++] = r;
+                /* refine the candidates, axle by axle (in each row in axle order, as a row alone
+                 * would); the rows whose candidate sits at the same step are evaluated together
+                 * around it */
+                for (size_t a = 0; a < A; a++) {
+                    size_t nc = 0;
+                    const unsigned char *need = c_need + (u * A + a) * nrow;
+                    for (size_t r = 0; r < nrow; r++) {
+                        if (!need[r]) continue;
+                        double v = TRK(w, P, r, T_O(a, top))[i];
+                        double reach = v + 0.5 * fabs(v - s0);
+                        if (reach < o_out[r]) continue;
+                        cand[nc++] = r;
                     }
-                    nc = keep;
-                    for (size_t t = 0; t < ng; t++) o_v[t] = TRK(w, P, grp[t], T_O(a, top))[i];
-                    polish_group(p, w, b, g, j, grp, ng, i, top, k0, o_v, o_sc, w->pl_idx + 2 * nrow, o_pv);
-                    for (size_t t = 0; t < ng; t++) {
-                        size_t r = grp[t];
-                        if (o_pv[t] > o_out[r]) {
-                            o_out[r] = o_pv[t];
-                            o_ok[r] = (double)k0;
+                    while (nc) {
+                        /* the group of the first candidate's step */
+                        size_t k0 = (size_t)TRK(w, P, cand[0], T_O(a, top + 2))[i], ng = 0, keep = 0;
+                        for (size_t t = 0; t < nc; t++) {
+                            size_t r = cand[t];
+                            if ((size_t)TRK(w, P, r, T_O(a, top + 2))[i] == k0) grp[ng++] = r;
+                            else cand[keep++] = r;
+                        }
+                        nc = keep;
+                        for (size_t t = 0; t < ng; t++) o_v[t] = TRK(w, P, grp[t], T_O(a, top))[i];
+                        polish_group(p, w, b, g, j, grp, ng, i, top, k0, o_v, o_sc, w->pl_idx + 2 * nrow, o_pv);
+                        for (size_t t = 0; t < ng; t++) {
+                            size_t r = grp[t];
+                            if (o_pv[t] > o_out[r]) {
+                                o_out[r] = o_pv[t];
+                                o_ok[r] = (double)k0;
+                            }
                         }
                     }
                 }
-            }
-            for (size_t r = 0; r < nrow; r++) {
-                double *pkf = TRK(w, P, r, top ? T_PKT : T_PKB), *kkf = TRK(w, P, r, top ? T_KT : T_KB);
-                double out = o_out[r];
-                if (rainflow && (size_t)o_bk[r] < K) w->hist[(r * 2 * P + (size_t)top * P + i) * K + (size_t)o_bk[r]] = out;
-                pkf[i] = out;
-                kkf[i] = o_ok[r];
-                if (out > w->rowmax[r]) {
-                    w->rowmax[r] = out;
-                    w->rowstep[r] = (long)o_ok[r];
+                for (size_t r = 0; r < nrow; r++) {
+                    double *pkf = TRK(w, P, r, top ? T_PKT : T_PKB), *kkf = TRK(w, P, r, top ? T_KT : T_KB);
+                    double out = o_out[r];
+                    if (rainflow && (size_t)o_bk[r] < K) w->hist[(r * 2 * P + (size_t)top * P + i) * K + (size_t)o_bk[r]] = out;
+                    pkf[i] = out;
+                    kkf[i] = o_ok[r];
+                    if (out > w->rowmax[r]) {
+                        w->rowmax[r] = out;
+                        w->rowstep[r] = (long)o_ok[r];
+                    }
                 }
             }
         }
