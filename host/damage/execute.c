@@ -599,7 +599,7 @@ static double row_force(const pd_damage_workspace *w, const pd_damage_batch *b, 
  * can be summed too (forces are finite, check_batch: fw x F = +-0 then, and f, which starts at
  * +0 and is a sum of products, is never -0, so f + (+-0) = f), which makes the sum branch-free;
  * other rows and positions take row_force. */
-static void row_forces(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, size_t r,
+static inline void row_forces(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, size_t r,
                        const pos_w *e, const size_t *on, size_t non, double *f, size_t fs)
 {
     const long h = w->row_h[r], pass = w->row_pass[r], slabs = (long)g->slabs;
@@ -625,12 +625,114 @@ static void row_forces(const pd_damage_workspace *w, const pd_damage_batch *b, c
  * (weights 1 - mu, mu) and the 4 cubic stencil stations of force x weight x influence, in that
  * order (term by term: c = (force x bracket weight) x stencil weight, then sum += c x influence,
  * from +0). The stencil terms (their weights and influence values) are the same for every row:
- * they are gathered once per call; the rows are then taken PSR_B at a time, side by side in SIMD
- * lanes, their sums in registers (each lane's operations and their order are those of the row
+ * they are gathered once per call; the rows are then taken PSR_B at a time (the rest 2 and 1 at a
+ * time: a quarter of the calls have one row, climbing), side by side in SIMD lanes, their sums in registers (each lane's operations and their order are those of the row
  * alone: lanes are independent), and (4.12) on each lane with the expression of
  * pd_slab_principal (same operations, so the same value). */
 #define PSR_B 4
+typedef double pd_v2 __attribute__((vector_size(16)));
 #define PSR_NT (2 * 4 * PD_MAX_AXLES) /* terms: axles x wheel-path offsets x stencil stations */
+typedef struct {
+    const double *v0, *v1, *v2, *wq; /* [nt] the terms' influence values (sx, sy, txy) and stencil weights */
+    const unsigned char *tf;         /* [nt] their columns of fe */
+    size_t nt;
+    const size_t *on;                /* [non] the axles on the model */
+    size_t non;
+    double s0x, s0y, s0z;            /* condition stress of the point on the surface */
+    int top;
+} psr_terms;
+
+/* L rows side by side (L = PSR_B, 2 or 1, a constant where it is inlined: no idle lanes). */
+static inline void psr_lanes(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, const pos_w *e,
+                             const psr_terms *tm, const size_t *rows, const size_t L, double *out)
+{
+    const size_t nside = g->nside, non = tm->non;
+    /* fe[column][lane]: the row's axle force times the bracket weight of the offset */
+    double fe[2 * PD_MAX_AXLES][PSR_B];
+    for (size_t u = 0; u < L; u++) {
+        const size_t r = rows[u];
+        if (nside == 1) {
+            row_forces(w, b, g, r, e, tm->on, non, &fe[0][u], PSR_B);
+            continue;
+        }
+        const double mu = w->row_mu[r];
+        double fa[PD_MAX_AXLES];
+        row_forces(w, b, g, r, e, tm->on, non, fa, 1);
+        for (size_t qa = 0; qa < non; qa++) {
+            fe[2 * qa][u] = (1.0 - mu) * fa[qa];
+            fe[2 * qa + 1][u] = mu * fa[qa];
+        }
+    }
+    double ax[PSR_B], ay[PSR_B], az[PSR_B];
+    if (L == PSR_B) {
+        /* two pairs of lanes in 128-bit vectors (GNU vector extension: lane-wise IEEE operations,
+         * the same products and sums as the scalar form; no contraction under -ffp-contract=off) */
+        pd_v2 x0 = { 0.0, 0.0 }, x1 = x0, y0 = x0, y1 = x0, z0 = x0, z1 = x0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            pd_v2 f0, f1;
+            memcpy(&f0, &fe[tm->tf[q]][0], sizeof f0);
+            memcpy(&f1, &fe[tm->tf[q]][2], sizeof f1);
+            const pd_v2 wv = { tm->wq[q], tm->wq[q] }, g0 = { tm->v0[q], tm->v0[q] }, g1 = { tm->v1[q], tm->v1[q] },
+                        g2 = { tm->v2[q], tm->v2[q] };
+            const pd_v2 c0 = f0 * wv, c1 = f1 * wv;
+            x0 += c0 * g0;
+            x1 += c1 * g0;
+            y0 += c0 * g1;
+            y1 += c1 * g1;
+            z0 += c0 * g2;
+            z1 += c1 * g2;
+        }
+        memcpy(&ax[0], &x0, sizeof x0);
+        memcpy(&ax[2], &x1, sizeof x1);
+        memcpy(&ay[0], &y0, sizeof y0);
+        memcpy(&ay[2], &y1, sizeof y1);
+        memcpy(&az[0], &z0, sizeof z0);
+        memcpy(&az[2], &z1, sizeof z1);
+    } else if (L == 2) {
+        pd_v2 x0 = { 0.0, 0.0 }, y0 = x0, z0 = x0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            pd_v2 f0;
+            memcpy(&f0, &fe[tm->tf[q]][0], sizeof f0);
+            const pd_v2 wv = { tm->wq[q], tm->wq[q] }, g0 = { tm->v0[q], tm->v0[q] }, g1 = { tm->v1[q], tm->v1[q] },
+                        g2 = { tm->v2[q], tm->v2[q] };
+            const pd_v2 c0 = f0 * wv;
+            x0 += c0 * g0;
+            y0 += c0 * g1;
+            z0 += c0 * g2;
+        }
+        memcpy(&ax[0], &x0, sizeof x0);
+        memcpy(&ay[0], &y0, sizeof y0);
+        memcpy(&az[0], &z0, sizeof z0);
+    } else {
+        for (size_t u = 0; u < L; u++) ax[u] = ay[u] = az[u] = 0.0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            const double *fq = fe[tm->tf[q]];
+            const double wv = tm->wq[q], g0 = tm->v0[q], g1 = tm->v1[q], g2 = tm->v2[q];
+            for (size_t u = 0; u < L; u++) {
+                const double c = fq[u] * wv;
+                ax[u] += c * g0;
+                ay[u] += c * g1;
+                az[u] += c * g2;
+            }
+        }
+    }
+    for (size_t u = 0; u < L; u++) {
+        double sx, sy, sz;
+        if (tm->top) {
+            sx = tm->s0x - ax[u];
+            sy = tm->s0y - ay[u];
+            sz = tm->s0z - az[u];
+        } else {
+            sx = tm->s0x + ax[u];
+            sy = tm->s0y + ay[u];
+            sz = tm->s0z + az[u];
+        }
+        /* (4.12), written as pd_slab_principal writes it */
+        const double c = 0.5 * (sx + sy), rr = sqrt(0.25 * (sx - sy) * (sx - sy) + sz * sz);
+        out[u] = c + rr;
+    }
+}
+
 static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
                               const run_geo *g, size_t j, const size_t *rows, size_t n, size_t i, int top, size_t k,
                               long m, double *out)
@@ -660,56 +762,14 @@ static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, c
     }
     const double s0x = top ? p->s0t[i] : p->s0b[i], s0y = top ? p->s0t[P + i] : p->s0b[P + i],
                  s0z = top ? p->s0t[2 * P + i] : p->s0b[2 * P + i];
-    for (size_t t0 = 0; t0 < n; t0 += PSR_B) {
-        const size_t nb = n - t0 < PSR_B ? n - t0 : PSR_B;
-        /* fe[column][lane]: the row's axle force times the bracket weight of the offset */
-        double fe[2 * PD_MAX_AXLES][PSR_B];
-        for (size_t u = 0; u < PSR_B; u++) {
-            if (u >= nb) { /* idle lane */
-                for (size_t q = 0; q < non * nside; q++) fe[q][u] = 0.0;
-                continue;
-            }
-            const size_t r = rows[t0 + u];
-            const double mu = w->row_mu[r];
-            if (nside == 1) {
-                row_forces(w, b, g, r, e, on, non, &fe[0][u], PSR_B);
-                continue;
-            }
-            double fa[PD_MAX_AXLES];
-            row_forces(w, b, g, r, e, on, non, fa, 1);
-            for (size_t qa = 0; qa < non; qa++) {
-                fe[2 * qa][u] = (1.0 - mu) * fa[qa];
-                fe[2 * qa + 1][u] = mu * fa[qa];
-            }
-        }
-        double ax[PSR_B], ay[PSR_B], az[PSR_B];
-        for (int u = 0; u < PSR_B; u++) ax[u] = ay[u] = az[u] = 0.0;
-        for (size_t q = 0; q < nt; q++) {
-            const double *fq = fe[tf[q]];
-            const double wv = wq[q], g0 = v0[q], g1 = v1[q], g2 = v2[q];
-            for (int u = 0; u < PSR_B; u++) {
-                const double c = fq[u] * wv;
-                ax[u] += c * g0;
-                ay[u] += c * g1;
-                az[u] += c * g2;
-            }
-        }
-        for (size_t u = 0; u < nb; u++) {
-            double sx, sy, sz;
-            if (top) {
-                sx = s0x - ax[u];
-                sy = s0y - ay[u];
-                sz = s0z - az[u];
-            } else {
-                sx = s0x + ax[u];
-                sy = s0y + ay[u];
-                sz = s0z + az[u];
-            }
-            /* (4.12), written as pd_slab_principal writes it */
-            const double c = 0.5 * (sx + sy), rr = sqrt(0.25 * (sx - sy) * (sx - sy) + sz * sz);
-            out[t0 + u] = c + rr;
-        }
+    const psr_terms tm = { v0, v1, v2, wq, tf, nt, on, non, s0x, s0y, s0z, top };
+    size_t t0 = 0;
+    for (; t0 + PSR_B <= n; t0 += PSR_B) psr_lanes(w, b, g, e, &tm, rows + t0, PSR_B, out + t0);
+    if (n - t0 >= 2) {
+        psr_lanes(w, b, g, e, &tm, rows + t0, 2, out + t0);
+        t0 += 2;
     }
+    if (t0 < n) psr_lanes(w, b, g, e, &tm, rows + t0, 1, out + t0);
 }
 
 /* The peak of the continuous history near the sampled peak at step k0, for the rows grp[0..n)
@@ -874,10 +934,12 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
                         const double v = pk[u], s0 = top ? p->s0pt[i0 + u] : p->s0pb[i0 + u];
                         int c = 0;
                         if (v > -HUGE_VAL) {
-                            double reach = v + 0.5 * fabs(v - s0), sr = reach / p->mr;
-                            c = !(reach < bb[u]) &&
-                                (reach >= w->rref[r] || (!surely_unlimited(&p->opt.fatigue, sr) &&
-                                                         isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr))));
+                            const double reach = v + 0.5 * fabs(v - s0);
+                            if (!(reach < bb[u])) { /* the division and the curve only where they decide */
+                                const double sr = reach / p->mr;
+                                c = reach >= w->rref[r] || (!surely_unlimited(&p->opt.fatigue, sr) &&
+                                                            isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr)));
+                            }
                         }
                         c_need[(u * A + a) * nrow + r] = (unsigned char)c;
                     }
