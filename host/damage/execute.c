@@ -49,6 +49,8 @@ typedef struct {
     long fo[4];          /* their element offsets in a history's forces from slab pass 0's (row_forces) */
     long sdlo, sdhi;     /* the least and largest fsd */
     int on;              /* axle_on */
+    int nv;              /* stencil stations with influence (weight nonzero, on the model): */
+    int vi[4];           /* their indices q4, ascending (point_stress_rows' terms) */
 } pos_w;
 
 struct pd_damage_workspace {
@@ -574,6 +576,12 @@ static const pos_w *pos_weights(const pd_damage_plan *p, pd_damage_workspace *w,
                 if (e[a].fsd[q] > e[a].sdhi) e[a].sdhi = e[a].fsd[q];
             }
             e[a].on = axle_on(p, e[a].gi, e[a].gw);
+            e[a].nv = 0;
+            for (int q4 = 0; q4 < 4; q4++) {
+                long st = e[a].gi - 1 + q4;
+                if (e[a].gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
+                e[a].vi[e[a].nv++] = q4;
+            }
         }
         w->pw_ok[slot] = 1;
     }
@@ -746,9 +754,9 @@ static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, c
         if (!e[a].on) continue;
         for (size_t s = 0; s < nside; s++) {
             const double *Aj = p->A + (j + s) * per + i;
-            for (int q4 = 0; q4 < 4; q4++) {
-                long st = e[a].gi - 1 + q4;
-                if (e[a].gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
+            for (int v = 0; v < e[a].nv; v++) { /* the stencil stations with influence, as listed */
+                const int q4 = e[a].vi[v];
+                const long st = e[a].gi - 1 + q4;
                 const double *row = Aj + (size_t)st * R;
                 v0[nt] = row[0];
                 v1[nt] = row[P];
@@ -892,6 +900,13 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
            *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [5][nrow] */
     double *c_best = w->pl + 10 * nrow, *c_bk = c_best + PL_BLK * nrow; /* [PL_BLK][nrow] */
     unsigned char *c_need = w->pl_need;                                  /* [PL_BLK][A][nrow] */
+    /* a stress below sr_lo is below the endurance limit as a stress ratio for certain: for reach <
+     * lo = fl(fl(el MR) (1 - d)), d = 2^-30, the quotient reach / MR is < el (1 + u)^2 (1 - d) (u =
+     * 2^-53) and its rounding fl(reach / MR) <= (1 + u) of that < el, or it is <= 0: surely_unlimited
+     * either way, so the candidate pass needs neither the division nor the curve there */
+    const double el = p->opt.fatigue.endurance_limit;
+    const double sr_lo = p->mr > 0.0 && isfinite(p->mr) && el >= 0.0 && isfinite(el) ? el * p->mr * (1.0 - 0x1p-30)
+                                                                                       : -HUGE_VAL;
     size_t *cand = w->pl_idx, *grp = w->pl_idx + nrow;
     for (int top = 0; top < 2; top++)
         for (size_t i0 = 0; i0 < P; i0 += PL_BLK) {
@@ -936,9 +951,12 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
                         if (v > -HUGE_VAL) {
                             const double reach = v + 0.5 * fabs(v - s0);
                             if (!(reach < bb[u])) { /* the division and the curve only where they decide */
-                                const double sr = reach / p->mr;
-                                c = reach >= w->rref[r] || (!surely_unlimited(&p->opt.fatigue, sr) &&
-                                                            isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr)));
+                                if (reach >= w->rref[r]) c = 1;
+                                else if (!(reach < sr_lo)) {
+                                    const double sr = reach / p->mr;
+                                    c = !surely_unlimited(&p->opt.fatigue, sr) &&
+                                        isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr));
+                                }
                             }
                         }
                         c_need[(u * A + a) * nrow + r] = (unsigned char)c;
