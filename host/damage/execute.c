@@ -38,6 +38,7 @@
 /* tracking arrays per row: the peaks (bottom, top), their steps, the peak deflection; then per
  * owner axle (the axle nearest to the point at the step) its own peaks and steps */
 #define NTRK (5 + 4 * PD_MAX_AXLES)
+#define PL_BLK 8 /* points per block of polish_rows' candidate pass (one cache line of a tracking array) */
 
 /* Interpolation of one axle at one position: influence stations (gi, gw) and force stations
  * (fi, fw), cubic convolution (grid_pos). */
@@ -45,7 +46,11 @@ typedef struct {
     long gi, fi;
     double gw[4], fw[4];
     long fsd[4], fsm[4]; /* force stations fi - 1 + q split by station_split */
+    long fo[4];          /* their element offsets in a history's forces from slab pass 0's (row_forces) */
+    long sdlo, sdhi;     /* the least and largest fsd */
     int on;              /* axle_on */
+    int nv;              /* stencil stations with influence (weight nonzero, on the model): */
+    int vi[4];           /* their indices q4, ascending (point_stress_rows' terms) */
 } pos_w;
 
 struct pd_damage_workspace {
@@ -71,8 +76,9 @@ struct pd_damage_workspace {
     unsigned char *pw_ok;     /* [K][NM] */
     size_t cap_pw, cap_pwok;
     double *rref;             /* [rows] the row's largest sampled stress */
-    double *pl;               /* [15][rows] refinement of one point in every row (polish_rows) */
+    double *pl;               /* [10 + 2 PL_BLK][rows] refinement of one point in every row (polish_rows) */
     size_t *pl_idx;           /* [5][rows] */
+    unsigned char *pl_need;   /* [PL_BLK][PD_MAX_AXLES][rows] polish_rows' candidate flags */
     size_t *order;            /* [n] */
     double *mu;               /* [n] */
     pd_damage_ws_stats st;
@@ -107,8 +113,10 @@ static void ws_free_bufs(pd_damage_workspace *w)
     pd_free(ctx, w->rref);
     pd_free(ctx, w->pl);
     pd_free(ctx, w->pl_idx);
+    pd_free(ctx, w->pl_need);
     w->rref = w->pl = NULL;
     w->pl_idx = NULL;
+    w->pl_need = NULL;
     w->F = w->G = w->trk = w->dmg = w->rowmax = w->wmax = w->buf = w->row_mu = NULL;
     w->rowstep = w->row_h = w->row_pass = NULL;
     w->cap_rows = w->cap_C = 0;
@@ -190,9 +198,10 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         w->row_pass = pd_malloc(ctx, r * sizeof *w->row_pass);
         w->row_mu = pd_malloc(ctx, r * sizeof *w->row_mu);
         w->rref = pd_malloc(ctx, r * sizeof *w->rref);
-        w->pl = pd_malloc(ctx, 15 * r * sizeof *w->pl);
+        w->pl = pd_malloc(ctx, (10 + 2 * PL_BLK) * r * sizeof *w->pl);
         w->pl_idx = pd_malloc(ctx, 5 * r * sizeof *w->pl_idx);
-        if (!w->rref || !w->pl || !w->pl_idx || !w->F || !w->G || !w->trk || !w->dmg || !w->rowmax || !w->wmax || !w->rowstep || !w->buf || !w->row_h ||
+        w->pl_need = pd_malloc(ctx, PL_BLK * PD_MAX_AXLES * r * sizeof *w->pl_need);
+        if (!w->rref || !w->pl || !w->pl_idx || !w->pl_need || !w->F || !w->G || !w->trk || !w->dmg || !w->rowmax || !w->wmax || !w->rowstep || !w->buf || !w->row_h ||
             !w->row_pass || !w->row_mu) {
             ws_free_bufs(w);
             return PD_ERR_NOMEM;
@@ -560,7 +569,19 @@ static const pos_w *pos_weights(const pd_damage_plan *p, pd_damage_workspace *w,
             grid_pos(xa, p->dsi, &e[a].gi, e[a].gw);
             grid_pos(xa, p->ds, &e[a].fi, e[a].fw);
             for (int q = 0; q < 4; q++) station_split(g, e[a].fi - 1 + q, &e[a].fsd[q], &e[a].fsm[q]);
+            e[a].sdlo = e[a].sdhi = e[a].fsd[0];
+            for (int q = 0; q < 4; q++) {
+                e[a].fo[q] = (e[a].fsd[q] * (long)g->A + (long)a) * (long)g->ns + e[a].fsm[q];
+                if (e[a].fsd[q] < e[a].sdlo) e[a].sdlo = e[a].fsd[q];
+                if (e[a].fsd[q] > e[a].sdhi) e[a].sdhi = e[a].fsd[q];
+            }
             e[a].on = axle_on(p, e[a].gi, e[a].gw);
+            e[a].nv = 0;
+            for (int q4 = 0; q4 < 4; q4++) {
+                long st = e[a].gi - 1 + q4;
+                if (e[a].gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
+                e[a].vi[e[a].nv++] = q4;
+            }
         }
         w->pw_ok[slot] = 1;
     }
@@ -580,58 +601,183 @@ static double row_force(const pd_damage_workspace *w, const pd_damage_batch *b, 
     return f;
 }
 
+/* Row r's forces of the axles on[0..non) at the position e, into f[q * fs] (q = 0 .. non - 1):
+ * row_force's values. A dynamic row whose 4 stencil slabs pass + fsd all hold data needs no clamp:
+ * the element of station_force is then forces + pass A ns + fo[q], and the terms of zero weight
+ * can be summed too (forces are finite, check_batch: fw x F = +-0 then, and f, which starts at
+ * +0 and is a sum of products, is never -0, so f + (+-0) = f), which makes the sum branch-free;
+ * other rows and positions take row_force. */
+static inline void row_forces(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, size_t r,
+                       const pos_w *e, const size_t *on, size_t non, double *f, size_t fs)
+{
+    const long h = w->row_h[r], pass = w->row_pass[r], slabs = (long)g->slabs;
+    if (pass < 0) {
+        for (size_t q = 0; q < non; q++) f[q * fs] = b->static_n[(size_t)h * g->A + on[q]];
+        return;
+    }
+    const double *fb = b->forces_n[h] + (size_t)pass * g->A * g->ns;
+    for (size_t q = 0; q < non; q++) {
+        const pos_w *ea = &e[on[q]];
+        if (pass + ea->sdlo >= 0 && pass + ea->sdhi < slabs) {
+            double v = 0.0;
+            for (int s = 0; s < 4; s++) v += ea->fw[s] * fb[ea->fo[s]];
+            f[q * fs] = v;
+        } else {
+            f[q * fs] = row_force(w, b, g, r, on[q], ea);
+        }
+    }
+}
+
 /* Major principal stress of rows rows[0..n) at point i and surface `top` with the steer axle at
  * x = k dstep + m dsi: per row the sum over the axles on the model, the wheel-path offsets j, j + 1
  * (weights 1 - mu, mu) and the 4 cubic stencil stations of force x weight x influence, in that
- * order; the influence values are read once for all the rows. fe, a3: scratch [n], [4][n]. */
+ * order (term by term: c = (force x bracket weight) x stencil weight, then sum += c x influence,
+ * from +0). The stencil terms (their weights and influence values) are the same for every row:
+ * they are gathered once per call; the rows are then taken PSR_B at a time (the rest 2 and 1 at a
+ * time: a quarter of the calls have one row, climbing), side by side in SIMD lanes, their sums in registers (each lane's operations and their order are those of the row
+ * alone: lanes are independent), and (4.12) on each lane with the expression of
+ * pd_slab_principal (same operations, so the same value). */
+#define PSR_B 4
+typedef double pd_v2 __attribute__((vector_size(16)));
+#define PSR_NT (2 * 4 * PD_MAX_AXLES) /* terms: axles x wheel-path offsets x stencil stations */
+typedef struct {
+    const double *v0, *v1, *v2, *wq; /* [nt] the terms' influence values (sx, sy, txy) and stencil weights */
+    const unsigned char *tf;         /* [nt] their columns of fe */
+    size_t nt;
+    const size_t *on;                /* [non] the axles on the model */
+    size_t non;
+    double s0x, s0y, s0z;            /* condition stress of the point on the surface */
+    int top;
+} psr_terms;
+
+/* L rows side by side (L = PSR_B, 2 or 1, a constant where it is inlined: no idle lanes). */
+static inline void psr_lanes(const pd_damage_workspace *w, const pd_damage_batch *b, const run_geo *g, const pos_w *e,
+                             const psr_terms *tm, const size_t *rows, const size_t L, double *out)
+{
+    const size_t nside = g->nside, non = tm->non;
+    /* fe[column][lane]: the row's axle force times the bracket weight of the offset */
+    double fe[2 * PD_MAX_AXLES][PSR_B];
+    for (size_t u = 0; u < L; u++) {
+        const size_t r = rows[u];
+        if (nside == 1) {
+            row_forces(w, b, g, r, e, tm->on, non, &fe[0][u], PSR_B);
+            continue;
+        }
+        const double mu = w->row_mu[r];
+        double fa[PD_MAX_AXLES];
+        row_forces(w, b, g, r, e, tm->on, non, fa, 1);
+        for (size_t qa = 0; qa < non; qa++) {
+            fe[2 * qa][u] = (1.0 - mu) * fa[qa];
+            fe[2 * qa + 1][u] = mu * fa[qa];
+        }
+    }
+    double ax[PSR_B], ay[PSR_B], az[PSR_B];
+    if (L == PSR_B) {
+        /* two pairs of lanes in 128-bit vectors (GNU vector extension: lane-wise IEEE operations,
+         * the same products and sums as the scalar form; no contraction under -ffp-contract=off) */
+        pd_v2 x0 = { 0.0, 0.0 }, x1 = x0, y0 = x0, y1 = x0, z0 = x0, z1 = x0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            pd_v2 f0, f1;
+            memcpy(&f0, &fe[tm->tf[q]][0], sizeof f0);
+            memcpy(&f1, &fe[tm->tf[q]][2], sizeof f1);
+            const pd_v2 wv = { tm->wq[q], tm->wq[q] }, g0 = { tm->v0[q], tm->v0[q] }, g1 = { tm->v1[q], tm->v1[q] },
+                        g2 = { tm->v2[q], tm->v2[q] };
+            const pd_v2 c0 = f0 * wv, c1 = f1 * wv;
+            x0 += c0 * g0;
+            x1 += c1 * g0;
+            y0 += c0 * g1;
+            y1 += c1 * g1;
+            z0 += c0 * g2;
+            z1 += c1 * g2;
+        }
+        memcpy(&ax[0], &x0, sizeof x0);
+        memcpy(&ax[2], &x1, sizeof x1);
+        memcpy(&ay[0], &y0, sizeof y0);
+        memcpy(&ay[2], &y1, sizeof y1);
+        memcpy(&az[0], &z0, sizeof z0);
+        memcpy(&az[2], &z1, sizeof z1);
+    } else if (L == 2) {
+        pd_v2 x0 = { 0.0, 0.0 }, y0 = x0, z0 = x0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            pd_v2 f0;
+            memcpy(&f0, &fe[tm->tf[q]][0], sizeof f0);
+            const pd_v2 wv = { tm->wq[q], tm->wq[q] }, g0 = { tm->v0[q], tm->v0[q] }, g1 = { tm->v1[q], tm->v1[q] },
+                        g2 = { tm->v2[q], tm->v2[q] };
+            const pd_v2 c0 = f0 * wv;
+            x0 += c0 * g0;
+            y0 += c0 * g1;
+            z0 += c0 * g2;
+        }
+        memcpy(&ax[0], &x0, sizeof x0);
+        memcpy(&ay[0], &y0, sizeof y0);
+        memcpy(&az[0], &z0, sizeof z0);
+    } else {
+        for (size_t u = 0; u < L; u++) ax[u] = ay[u] = az[u] = 0.0;
+        for (size_t q = 0; q < tm->nt; q++) {
+            const double *fq = fe[tm->tf[q]];
+            const double wv = tm->wq[q], g0 = tm->v0[q], g1 = tm->v1[q], g2 = tm->v2[q];
+            for (size_t u = 0; u < L; u++) {
+                const double c = fq[u] * wv;
+                ax[u] += c * g0;
+                ay[u] += c * g1;
+                az[u] += c * g2;
+            }
+        }
+    }
+    for (size_t u = 0; u < L; u++) {
+        double sx, sy, sz;
+        if (tm->top) {
+            sx = tm->s0x - ax[u];
+            sy = tm->s0y - ay[u];
+            sz = tm->s0z - az[u];
+        } else {
+            sx = tm->s0x + ax[u];
+            sy = tm->s0y + ay[u];
+            sz = tm->s0z + az[u];
+        }
+        /* (4.12), written as pd_slab_principal writes it */
+        const double c = 0.5 * (sx + sy), rr = sqrt(0.25 * (sx - sy) * (sx - sy) + sz * sz);
+        out[u] = c + rr;
+    }
+}
+
 static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
                               const run_geo *g, size_t j, const size_t *rows, size_t n, size_t i, int top, size_t k,
-                              long m, double *fe, double *a3, double *out)
+                              long m, double *out)
 {
-    size_t P = p->P, R = p->R, per = p->n_st * R;
+    const size_t P = p->P, R = p->R, per = p->n_st * R, nside = g->nside;
     const pos_w *e = pos_weights(p, w, b, g, k, m);
-    double *ax = a3, *ay = a3 + n, *az = a3 + 2 * n;
-    for (size_t t = 0; t < 3 * n; t++) a3[t] = 0.0;
+    double v0[PSR_NT], v1[PSR_NT], v2[PSR_NT], wq[PSR_NT];
+    unsigned char tf[PSR_NT]; /* the term's (axle, offset) column of fe */
+    size_t on[PD_MAX_AXLES], non = 0, nt = 0;
     for (size_t a = 0; a < g->A; a++) {
         if (!e[a].on) continue;
-        const long gi = e[a].gi;
-        const double *gw = e[a].gw;
-        /* the axle's force in every row, once for both wheel-path offsets (fa: scratch after a3) */
-        double *fa = a3 + 3 * n;
-        for (size_t t = 0; t < n; t++) fa[t] = row_force(w, b, g, rows[t], a, &e[a]);
-        for (size_t s = 0; s < g->nside; s++) {
-            for (size_t t = 0; t < n; t++) {
-                double f = fa[t], mu = w->row_mu[rows[t]];
-                fe[t] = g->nside == 1 ? f : (s ? mu * f : (1.0 - mu) * f);
-            }
+        for (size_t s = 0; s < nside; s++) {
             const double *Aj = p->A + (j + s) * per + i;
-            for (int q4 = 0; q4 < 4; q4++) {
-                long st = gi - 1 + q4;
-                if (gw[q4] == 0.0 || st < 0 || (size_t)st >= p->n_st) continue;
+            for (int v = 0; v < e[a].nv; v++) { /* the stencil stations with influence, as listed */
+                const int q4 = e[a].vi[v];
+                const long st = e[a].gi - 1 + q4;
                 const double *row = Aj + (size_t)st * R;
-                const double v0 = row[0], v1 = row[P], v2 = row[2 * P], wq = gw[q4];
-                for (size_t t = 0; t < n; t++) {
-                    const double c = fe[t] * wq;
-                    ax[t] += c * v0;
-                    ay[t] += c * v1;
-                    az[t] += c * v2;
-                }
+                v0[nt] = row[0];
+                v1[nt] = row[P];
+                v2[nt] = row[2 * P];
+                wq[nt] = e[a].gw[q4];
+                tf[nt] = (unsigned char)(non * nside + s);
+                nt++;
             }
         }
+        on[non++] = a;
     }
-    for (size_t t = 0; t < n; t++) {
-        double sx, sy, sz;
-        if (top) {
-            sx = p->s0t[i] - ax[t];
-            sy = p->s0t[P + i] - ay[t];
-            sz = p->s0t[2 * P + i] - az[t];
-        } else {
-            sx = p->s0b[i] + ax[t];
-            sy = p->s0b[P + i] + ay[t];
-            sz = p->s0b[2 * P + i] + az[t];
-        }
-        pd_slab_principal(sx, sy, sz, &out[t], NULL);
+    const double s0x = top ? p->s0t[i] : p->s0b[i], s0y = top ? p->s0t[P + i] : p->s0b[P + i],
+                 s0z = top ? p->s0t[2 * P + i] : p->s0b[2 * P + i];
+    const psr_terms tm = { v0, v1, v2, wq, tf, nt, on, non, s0x, s0y, s0z, top };
+    size_t t0 = 0;
+    for (; t0 + PSR_B <= n; t0 += PSR_B) psr_lanes(w, b, g, e, &tm, rows + t0, PSR_B, out + t0);
+    if (n - t0 >= 2) {
+        psr_lanes(w, b, g, e, &tm, rows + t0, 2, out + t0);
+        t0 += 2;
     }
+    if (t0 < n) psr_lanes(w, b, g, e, &tm, rows + t0, 1, out + t0);
 }
 
 /* The peak of the continuous history near the sampled peak at step k0, for the rows grp[0..n)
@@ -643,17 +789,17 @@ static void point_stress_rows(const pd_damage_plan *p, pd_damage_workspace *w, c
  * vehicle step of the sampled one), then takes the vertex of the parabola through the local
  * maximum and its neighbours. The rows climb side by side: those that ask for the same station
  * are evaluated together (point_stress_rows); each row's sequence of values and decisions is
- * that of a row climbing alone. sc: scratch [10][n]; ix: [3][n]; out: [n]. */
+ * that of a row climbing alone. sc: scratch [5][n]; ix: [3][n]; out: [n]. */
 static void polish_group(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
                          const run_geo *g, size_t j, const size_t *grp, size_t n, size_t i, int top, size_t k0,
                          const double *v, double *sc, size_t *ix, double *out)
 {
     long lim = (long)(p->stride * p->refine);
-    double *sm = sc, *sp = sc + n, *s0 = sc + 2 * n, *mm = sc + 3 * n, *dir = sc + 4 * n, *fe = sc + 5 * n;
+    double *sm = sc, *sp = sc + n, *s0 = sc + 2 * n, *mm = sc + 3 * n, *dir = sc + 4 * n;
     double *nx = out; /* the climb's new values land in out until the end */
     size_t *act = ix, *sub = ix + n, *rows = ix + 2 * n;
-    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, -1, fe, fe + n, sm);
-    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, 1, fe, fe + n, sp);
+    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, -1, sm);
+    point_stress_rows(p, w, b, g, j, grp, n, i, top, k0, 1, sp);
     for (size_t t = 0; t < n; t++) {
         s0[t] = v[t];
         mm[t] = 0.0;
@@ -686,7 +832,7 @@ static void polish_group(const pd_damage_plan *p, pd_damage_workspace *w, const 
                 }
             }
             na = keep;
-            point_stress_rows(p, w, b, g, j, rows, ns, i, top, k0, target, fe, fe + ns, nx);
+            point_stress_rows(p, w, b, g, j, rows, ns, i, top, k0, target, nx);
             for (size_t u = 0; u < ns; u++) {
                 size_t t = sub[u];
                 if (dir[t] > 0.0) {
@@ -731,83 +877,145 @@ static void polish_rows(const pd_damage_plan *p, pd_damage_workspace *w, const p
 {
     size_t P = p->P, K = g->K, A = g->A;
     for (size_t r = 0; r < nrow; r++) {
-        /* the row's largest sampled stress (always refined: the reported peak) */
-        double rmax = -HUGE_VAL;
+        /* the row's largest sampled stress (always refined: the reported peak); only compared with
+         * (>=), so four partial maxima serve (stresses are finite: the same maximum, up to the sign
+         * of a zero, which no comparison sees) */
+        double rm[4] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
         for (size_t a = 0; a < A; a++)
             for (int top = 0; top < 2; top++) {
                 const double *pk = TRK(w, P, r, T_O(a, top));
-                for (size_t i = 0; i < P; i++) rmax = pk[i] > rmax ? pk[i] : rmax;
+                size_t i = 0;
+                for (; i + 4 <= P; i += 4)
+                    for (int u = 0; u < 4; u++) rm[u] = pk[i + (size_t)u] > rm[u] ? pk[i + (size_t)u] : rm[u];
+                for (; i < P; i++) rm[0] = pk[i] > rm[0] ? pk[i] : rm[0];
             }
-        w->rref[r] = rmax;
+        double rmax = rm[0] > rm[1] ? rm[0] : rm[1], rmax2 = rm[2] > rm[3] ? rm[2] : rm[3];
+        w->rref[r] = rmax > rmax2 ? rmax : rmax2;
         w->rowmax[r] = -HUGE_VAL;
         w->rowstep[r] = -1;
     }
     /* per row: refined peak, its step, the best sample's step; per group member: the sampled value and
-     * the refined one; then polish_group's scratch */
+     * the refined one; then polish_group's scratch; the candidate pass's best samples and their steps */
     double *o_out = w->pl, *o_ok = w->pl + nrow, *o_bk = w->pl + 2 * nrow, *o_v = w->pl + 3 * nrow,
-           *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [10][nrow] */
+           *o_pv = w->pl + 4 * nrow, *o_sc = w->pl + 5 * nrow; /* o_sc: polish_group's [5][nrow] */
+    double *c_best = w->pl + 10 * nrow, *c_bk = c_best + PL_BLK * nrow; /* [PL_BLK][nrow] */
+    unsigned char *c_need = w->pl_need;                                  /* [PL_BLK][A][nrow] */
+    /* a stress below sr_lo is below the endurance limit as a stress ratio for certain: for reach <
+     * lo = fl(fl(el MR) (1 - d)), d = 2^-30, the quotient reach / MR is < el (1 + u)^2 (1 - d) (u =
+     * 2^-53) and its rounding fl(reach / MR) <= (1 + u) of that < el, or it is <= 0: surely_unlimited
+     * either way, so the candidate pass needs neither the division nor the curve there */
+    const double el = p->opt.fatigue.endurance_limit;
+    const double sr_lo = p->mr > 0.0 && isfinite(p->mr) && el >= 0.0 && isfinite(el) ? el * p->mr * (1.0 - 0x1p-30)
+                                                                                       : -HUGE_VAL;
     size_t *cand = w->pl_idx, *grp = w->pl_idx + nrow;
     for (int top = 0; top < 2; top++)
-        for (size_t i = 0; i < P; i++) {
-            const double s0 = top ? p->s0pt[i] : p->s0pb[i];
-            /* the sampled peak of every owner axle is a candidate: a step of the vehicle can sample
-             * a footprint's sharp peak up to a third low (docs/damage.md), so the largest sample
-             * need not belong to the largest peak */
+        for (size_t i0 = 0; i0 < P; i0 += PL_BLK) {
+            const size_t ni = P - i0 < PL_BLK ? P - i0 : PL_BLK;
+            /* candidate pass over the tracking arrays in their order (PL_BLK points of a row are one
+             * cache line): per point and row the largest sample over the owner axles and its step
+             * (the first axle's among equals), and per axle whether its sample is a candidate: one
+             * that could still do damage or carry the row's peak (need), and whose reach is not below
+             * the row's best sample (reach < best implies reach < the refined best, which only grows:
+             * the refinement loop below would skip it) */
             for (size_t r = 0; r < nrow; r++) {
-                double best = -HUGE_VAL, bk = 0.0;
+                double bb[PL_BLK], kb[PL_BLK];
+                for (size_t u = 0; u < ni; u++) {
+                    bb[u] = -HUGE_VAL;
+                    kb[u] = 0.0;
+                }
                 for (size_t a = 0; a < A; a++) {
-                    double v = TRK(w, P, r, T_O(a, top))[i];
-                    if (v > best) {
-                        best = v;
-                        bk = TRK(w, P, r, T_O(a, top + 2))[i];
+                    const double *pk = TRK(w, P, r, T_O(a, top)) + i0, *ks = TRK(w, P, r, T_O(a, top + 2)) + i0;
+                    if (ni == PL_BLK) { /* a whole block: selects of fixed length (no masked loads) */
+                        for (size_t u = 0; u < PL_BLK; u++) {
+                            const int nw = pk[u] > bb[u];
+                            kb[u] = nw ? ks[u] : kb[u];
+                            bb[u] = nw ? pk[u] : bb[u];
+                        }
+                    } else {
+                        for (size_t u = 0; u < ni; u++)
+                            if (pk[u] > bb[u]) {
+                                bb[u] = pk[u];
+                                kb[u] = ks[u];
+                            }
                     }
                 }
-                o_out[r] = best;
-                o_ok[r] = o_bk[r] = bk;
+                for (size_t u = 0; u < ni; u++) {
+                    c_best[u * nrow + r] = bb[u];
+                    c_bk[u * nrow + r] = kb[u];
+                }
+                for (size_t a = 0; a < A; a++) {
+                    const double *pk = TRK(w, P, r, T_O(a, top)) + i0;
+                    for (size_t u = 0; u < ni; u++) {
+                        const double v = pk[u], s0 = top ? p->s0pt[i0 + u] : p->s0pb[i0 + u];
+                        int c = 0;
+                        if (v > -HUGE_VAL) {
+                            const double reach = v + 0.5 * fabs(v - s0);
+                            if (!(reach < bb[u])) { /* the division and the curve only where they decide */
+                                if (reach >= w->rref[r]) c = 1;
+                                else if (!(reach < sr_lo)) {
+                                    const double sr = reach / p->mr;
+                                    c = !surely_unlimited(&p->opt.fatigue, sr) &&
+                                        isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr));
+                                }
+                            }
+                        }
+                        c_need[(u * A + a) * nrow + r] = (unsigned char)c;
+                    }
+                }
             }
-            /* refine the candidates that could still do damage or carry the row's peak, axle by axle
-             * (in each row in axle order, as a row alone would); the rows whose candidate sits at the
-             * same step are evaluated together around it */
-            for (size_t a = 0; a < A; a++) {
-                size_t nc = 0;
+            for (size_t u = 0; u < ni; u++) {
+                const size_t i = i0 + u;
+                const double s0 = top ? p->s0pt[i] : p->s0pb[i];
+                /* the sampled peak of every owner axle is a candidate: a step of the vehicle can sample
+                 * a footprint's sharp peak up to a third low (docs/damage.md), so the largest sample
+                 * need not belong to the largest peak */
                 for (size_t r = 0; r < nrow; r++) {
-                    double v = TRK(w, P, r, T_O(a, top))[i];
-                    if (!(v > -HUGE_VAL)) continue;
-                    double reach = v + 0.5 * fabs(v - s0), sr = reach / p->mr;
-                    int need = reach >= w->rref[r] ||
-                               (!surely_unlimited(&p->opt.fatigue, sr) && isfinite(pd_fatigue_cycles(&p->opt.fatigue, sr)));
-                    if (!need || reach < o_out[r]) continue;
-                    cand[nc++] = r;
+                    o_out[r] = c_best[u * nrow + r];
+                    o_ok[r] = o_bk[r] = c_bk[u * nrow + r];
                 }
-                while (nc) {
-                    /* the group of the first candidate's step */
-                    size_t k0 = (size_t)TRK(w, P, cand[0], T_O(a, top + 2))[i], ng = 0, keep = 0;
-                    for (size_t t = 0; t < nc; t++) {
-                        size_t r = cand[t];
-                        if ((size_t)TRK(w, P, r, T_O(a, top + 2))[i] == k0) grp[ng++] = r;
-                        else cand[keep++] = r;
+                /* refine the candidates, axle by axle (in each row in axle order, as a row alone
+                 * would); the rows whose candidate sits at the same step are evaluated together
+                 * around it */
+                for (size_t a = 0; a < A; a++) {
+                    size_t nc = 0;
+                    const unsigned char *need = c_need + (u * A + a) * nrow;
+                    for (size_t r = 0; r < nrow; r++) {
+                        if (!need[r]) continue;
+                        double v = TRK(w, P, r, T_O(a, top))[i];
+                        double reach = v + 0.5 * fabs(v - s0);
+                        if (reach < o_out[r]) continue;
+                        cand[nc++] = r;
                     }
-                    nc = keep;
-                    for (size_t t = 0; t < ng; t++) o_v[t] = TRK(w, P, grp[t], T_O(a, top))[i];
-                    polish_group(p, w, b, g, j, grp, ng, i, top, k0, o_v, o_sc, w->pl_idx + 2 * nrow, o_pv);
-                    for (size_t t = 0; t < ng; t++) {
-                        size_t r = grp[t];
-                        if (o_pv[t] > o_out[r]) {
-                            o_out[r] = o_pv[t];
-                            o_ok[r] = (double)k0;
+                    while (nc) {
+                        /* the group of the first candidate's step */
+                        size_t k0 = (size_t)TRK(w, P, cand[0], T_O(a, top + 2))[i], ng = 0, keep = 0;
+                        for (size_t t = 0; t < nc; t++) {
+                            size_t r = cand[t];
+                            if ((size_t)TRK(w, P, r, T_O(a, top + 2))[i] == k0) grp[ng++] = r;
+                            else cand[keep++] = r;
+                        }
+                        nc = keep;
+                        for (size_t t = 0; t < ng; t++) o_v[t] = TRK(w, P, grp[t], T_O(a, top))[i];
+                        polish_group(p, w, b, g, j, grp, ng, i, top, k0, o_v, o_sc, w->pl_idx + 2 * nrow, o_pv);
+                        for (size_t t = 0; t < ng; t++) {
+                            size_t r = grp[t];
+                            if (o_pv[t] > o_out[r]) {
+                                o_out[r] = o_pv[t];
+                                o_ok[r] = (double)k0;
+                            }
                         }
                     }
                 }
-            }
-            for (size_t r = 0; r < nrow; r++) {
-                double *pkf = TRK(w, P, r, top ? T_PKT : T_PKB), *kkf = TRK(w, P, r, top ? T_KT : T_KB);
-                double out = o_out[r];
-                if (rainflow && (size_t)o_bk[r] < K) w->hist[(r * 2 * P + (size_t)top * P + i) * K + (size_t)o_bk[r]] = out;
-                pkf[i] = out;
-                kkf[i] = o_ok[r];
-                if (out > w->rowmax[r]) {
-                    w->rowmax[r] = out;
-                    w->rowstep[r] = (long)o_ok[r];
+                for (size_t r = 0; r < nrow; r++) {
+                    double *pkf = TRK(w, P, r, top ? T_PKT : T_PKB), *kkf = TRK(w, P, r, top ? T_KT : T_KB);
+                    double out = o_out[r];
+                    if (rainflow && (size_t)o_bk[r] < K) w->hist[(r * 2 * P + (size_t)top * P + i) * K + (size_t)o_bk[r]] = out;
+                    pkf[i] = out;
+                    kkf[i] = o_ok[r];
+                    if (out > w->rowmax[r]) {
+                        w->rowmax[r] = out;
+                        w->rowstep[r] = (long)o_ok[r];
+                    }
                 }
             }
         }
