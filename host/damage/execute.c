@@ -33,6 +33,18 @@
 
 #include "damage_internal.h"
 
+/* The per-step kernel in AVX (4 doubles per vector) where the compiler targets it (this file is
+ * compiled with -march=PAVEDYN_SIMD_ARCH), else the portable loops (superpose, row_kernel);
+ * -DPD_DAMAGE_NO_AVX selects the portable loops (the two give the same bits: the same IEEE
+ * operations in the same order per point, bench_damage --compare). */
+#if defined(__AVX__) && !defined(PD_DAMAGE_NO_AVX)
+#include <immintrin.h>
+#define PD_DMG_AVX 1
+#else
+#define PD_DMG_AVX 0
+#endif
+#define LB 4 /* points per lane block of the AVX kernel (one vector of doubles) */
+
 #define ROWS_PEAKS 64   /* rows per chunk (peaks): G is built once per step for them; tracking stays in L2 */
 #define ROWS_RAINFLOW 8 /* rainflow keeps whole histories: fewer rows per chunk */
 /* tracking arrays per row: the peaks (bottom, top), their steps, the peak deflection; then per
@@ -53,7 +65,16 @@ struct pd_damage_workspace {
     pd_context *ctx;
     size_t cap_rows, cap_C, cap_hist, cap_K, cap_n;
     double *F, *G;            /* [rows][C], [C][R] */
-    double *buf;              /* [6][P]: one row's responses and principal stresses (L1) */
+    double *buf;              /* [6][P] + 8: one row's responses and principal stresses (L1) */
+    /* AVX kernel (PD_DMG_AVX): points in nb = ceil(P / LB) blocks of LB lanes (the lanes past P
+     * are padding: zero influence and initial stress, never read back) */
+    double *s0k;              /* [nb][6][LB]: initial stress bottom x, y, xy then top x, y, xy */
+    double *wt;               /* [rows][wt_row]: per owner axle a, block b the LB-lane vectors
+                               * peak bottom, peak top, step bottom, step top at (a nb + b) 4 LB;
+                               * then the peak deflection [nb][LB]; copied to the TRK arrays after
+                               * the last step */
+    size_t cap_wt, wt_row;
+    size_t *bown;             /* [2][nb]: owner slots of each block's first and last point */
     long *row_h, *row_pass;   /* [rows]: history and slab pass (-1: static) of each row */
     double *row_mu;           /* [rows] */
     double *trk;              /* [rows][ntrk][P], ntrk = T_OWN + 4 A <= NTRK of the current chunk */
@@ -128,6 +149,9 @@ void pd_damage_workspace_destroy(pd_damage_workspace *w)
     pd_free(ctx, w->mu);
     pd_free(ctx, w->pw);
     pd_free(ctx, w->pw_ok);
+    pd_free(ctx, w->s0k);
+    pd_free(ctx, w->wt);
+    pd_free(ctx, w->bown);
     pd_free(ctx, w);
 }
 
@@ -141,10 +165,18 @@ pd_status pd_damage_workspace_create(const pd_damage_plan *p, pd_damage_workspac
     w->ctx = p->ctx;
     w->dp = pd_calloc(p->ctx, p->P, sizeof *w->dp);
     w->dsp = pd_calloc(p->ctx, p->P, sizeof *w->dsp);
-    if (!w->dp || !w->dsp) {
+    size_t nb = (p->P + LB - 1) / LB;
+    w->s0k = pd_calloc(p->ctx, nb * 6 * LB, sizeof *w->s0k);
+    w->bown = pd_calloc(p->ctx, 2 * nb, sizeof *w->bown);
+    if (!w->dp || !w->dsp || !w->s0k || !w->bown) {
         pd_damage_workspace_destroy(w);
         return PD_ERR_NOMEM;
     }
+    for (size_t i = 0; i < p->P; i++)
+        for (size_t q = 0; q < 3; q++) {
+            w->s0k[((i / LB) * 6 + q) * LB + i % LB] = p->s0b[q * p->P + i];
+            w->s0k[((i / LB) * 6 + 3 + q) * LB + i % LB] = p->s0t[q * p->P + i];
+        }
     *out = w;
     return PD_OK;
 }
@@ -159,6 +191,14 @@ void pd_damage_workspace_stats(const pd_damage_workspace *w, pd_damage_ws_stats 
 void pd_damage_workspace_reset_stats(pd_damage_workspace *w)
 {
     if (w) memset(&w->st, 0, sizeof w->st);
+}
+
+/* Doubles per column of G: R (the portable kernel's [nq][P]) or, AVX kernel, [nb][C][nq][LB] with
+ * nb = ceil(P / LB) blocks: nb nq LB per column. */
+static size_t g_col(const pd_damage_plan *p)
+{
+    size_t nb = (p->P + LB - 1) / LB;
+    return nb * LB * p->nq > p->R ? nb * LB * p->nq : p->R;
 }
 
 /* Grow *ptr to hold n elements of size sz (contents not kept). */
@@ -179,13 +219,13 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         size_t r = rows > w->cap_rows ? rows : w->cap_rows, c = C > w->cap_C ? C : w->cap_C;
         ws_free_bufs(w);
         w->F = pd_malloc(ctx, r * c * sizeof *w->F);
-        w->G = pd_malloc(ctx, c * p->R * sizeof *w->G);
+        w->G = pd_malloc(ctx, c * g_col(p) * sizeof *w->G);
         w->trk = pd_malloc(ctx, r * NTRK * p->P * sizeof *w->trk);
         w->dmg = pd_malloc(ctx, r * p->P * sizeof *w->dmg);
         w->rowmax = pd_malloc(ctx, r * sizeof *w->rowmax);
         w->wmax = pd_malloc(ctx, r * sizeof *w->wmax);
         w->rowstep = pd_malloc(ctx, r * sizeof *w->rowstep);
-        w->buf = pd_malloc(ctx, 6 * p->P * sizeof *w->buf);
+        w->buf = pd_malloc(ctx, (6 * p->P + 2 * LB) * sizeof *w->buf);
         w->row_h = pd_malloc(ctx, r * sizeof *w->row_h);
         w->row_pass = pd_malloc(ctx, r * sizeof *w->row_pass);
         w->row_mu = pd_malloc(ctx, r * sizeof *w->row_mu);
@@ -199,6 +239,11 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         }
         w->cap_rows = r;
         w->cap_C = c;
+    }
+    if (PD_DMG_AVX) {
+        size_t nb = (p->P + LB - 1) / LB;
+        w->wt_row = (PD_MAX_AXLES * 4 + 1) * nb * LB;
+        if (grow(ctx, (void **)&w->wt, &w->cap_wt, rows * w->wt_row, sizeof *w->wt)) return PD_ERR_NOMEM;
     }
     {
         size_t nm = 2 * p->stride * p->refine + 1;
@@ -546,6 +591,184 @@ static void row_kernel(const pd_damage_plan *p, pd_damage_workspace *w, size_t r
     }
 }
 
+#if PD_DMG_AVX
+/* build_G in the AVX kernel's layout: element (point i, column c, component q) of the step's Cs
+ * columns at ((i / LB) Cs + c) nq LB + q LB + i % LB, so that one row's pass over a block of LB
+ * points reads its columns one after the other; the padding lanes (i >= P) are zero. The values
+ * are build_G's, by the same operations: ((w0 s0 + w1 s1) + w2 s2) + w3 s3 over the stencil
+ * stations with influence (a one-station row of weight 1 is the station's row: 1 x = x). */
+static void build_G_avx(const pd_damage_plan *p, const run_geo *g, size_t j, const long *i0, const double (*wt)[4],
+                        const size_t *on, size_t non, double *G)
+{
+    const size_t P = p->P, R = p->R, per = p->n_st * R, nq = p->nq, nb = (P + LB - 1) / LB;
+    const size_t Cs = non * g->nside, nfull = P / LB;
+    for (size_t qa = 0; qa < non; qa++)
+        for (size_t e = 0; e < g->nside; e++) {
+            size_t a = on[qa], col = qa * g->nside + e;
+            const double *Aj = p->A + (j + e) * per;
+            const double *src[4];
+            double wv[4];
+            int n = 0;
+            for (int m = 0; m < 4; m++) {
+                long s = i0[a] - 1 + m;
+                if (wt[a][m] == 0.0 || s < 0 || (size_t)s >= p->n_st) continue;
+                src[n] = Aj + (size_t)s * R;
+                wv[n] = wt[a][m];
+                n++;
+            }
+            const int copy = n == 1 && wv[0] == 1.0;
+            for (size_t q = 0; q < nq; q++) {
+                double *d = G + col * nq * LB + q * LB;
+                const size_t o = q * P, step = Cs * nq * LB;
+                size_t b = 0;
+                if (copy) {
+                    for (; b < nfull; b++) _mm256_storeu_pd(d + b * step, _mm256_loadu_pd(src[0] + o + b * LB));
+                } else if (n == 4) {
+                    const __m256d w0 = _mm256_set1_pd(wv[0]), w1 = _mm256_set1_pd(wv[1]), w2 = _mm256_set1_pd(wv[2]),
+                                  w3 = _mm256_set1_pd(wv[3]);
+                    for (; b < nfull; b++) {
+                        size_t x = o + b * LB;
+                        __m256d v = _mm256_add_pd(_mm256_mul_pd(w0, _mm256_loadu_pd(src[0] + x)),
+                                                  _mm256_mul_pd(w1, _mm256_loadu_pd(src[1] + x)));
+                        v = _mm256_add_pd(v, _mm256_mul_pd(w2, _mm256_loadu_pd(src[2] + x)));
+                        v = _mm256_add_pd(v, _mm256_mul_pd(w3, _mm256_loadu_pd(src[3] + x)));
+                        _mm256_storeu_pd(d + b * step, v);
+                    }
+                }
+                for (; b < nb; b++) /* the general stencil and the padded last block */
+                    for (size_t u = 0; u < LB; u++) {
+                        size_t i = b * LB + u;
+                        double v = 0.0;
+                        if (i < P) {
+                            v = copy ? src[0][o + i] : wv[0] * src[0][o + i];
+                            for (int m = 1; m < n && !copy; m++) v += wv[m] * src[m][o + i];
+                        }
+                        d[b * step + u] = v;
+                    }
+            }
+        }
+}
+
+/* Owner axle of point i (points sorted by x: axle slot a owns [seg[a], seg[a + 1])). */
+static size_t owner_of(const size_t *seg, size_t i)
+{
+    size_t a = 0;
+    while (seg[a + 1] <= i) a++;
+    return a;
+}
+
+/* row_kernel in AVX, points in blocks of LB lanes, superposition fused with what follows (the
+ * responses stay in registers): per block, the Cs columns o = f_0 G_0 + f_1 G_1 + ... (in order),
+ * bottom = s0b + o, top = s0t - o, (4.12) on both surfaces, the running peaks and their steps of
+ * the points' owner axles (blo[b] .. bhi[b]: the owners of the block's first and last point; a
+ * block of several owners updates each owner's lanes only, by a lane mask in the blend), the
+ * sigma_1 values of a rainflow row (buf: [2][nb LB]), the peak deflection. The operations per
+ * point are row_kernel's (superpose + principal_antisym / the general form + track_peak).
+ *
+ * Peaks without rainflow (s0_antisym): a block whose owner's peaks cannot change skips the
+ * square root and the stores. Exactness of the test: let mb, arg = fl(db db + zb zb) be the
+ * computed values, pkb, pkt the current peaks, d1 = pkb - mb, d2 = pkt + mb (exact reals), and
+ * t = min(fl(d1), fl(d2)), thr = fl(fl(t t) fl(c)) with c = 1 - 1e-10; the test is
+ * 1e-150 < t < 1e150 and arg < thr, per lane. Then fl(d1), fl(d2) >= t > 0, so d1, d2 > 0 and
+ * fl(di) <= di (1 + u), u = 2^-53; t t and thr are normal and finite (1e-300 < t t < 1e300), so
+ * thr <= t^2 c (1 + u)^3 and sq = fl(sqrt(arg)) <= sqrt(arg) (1 + u) < t sqrt(c) (1 + u)^2.5
+ * <= di (1 + u)^3.5 sqrt(c) < di, since (1 + u)^3.5 < 1 + 1e-15 and sqrt(c) < 1 - 4.9e-11 (the
+ * margin 1e-10 is 1e5 times the rounding of these operations). So
+ * mb + sq < pkb and sq - mb < pkt exactly, and as rounding is monotone and the peaks are
+ * doubles, s1b = fl(mb + sq) <= pkb and s1t = fl(sq - mb) <= pkt: neither peak nor step changes
+ * (track_peak updates on s > peak only). A lane whose mb is not finite has arg = inf or NaN and
+ * fails the test (NaN compares false), as does a lane at its initial peak -inf. */
+static void row_kernel_avx(const pd_damage_plan *p, pd_damage_workspace *w, size_t r, size_t k, size_t C, size_t Cs,
+                           int rainflow, size_t A, const size_t *seg, const size_t *blo, const size_t *bhi)
+{
+    const size_t P = p->P, nb = (P + LB - 1) / LB, nq = p->nq, gstep = nq * LB;
+    const double *fr = w->F + r * C, *g = w->G;
+    double *restrict T = w->wt + r * w->wt_row;
+    double *restrict pw = T + 4 * A * nb * LB;
+    double *restrict svb = w->buf, *restrict svt = w->buf + nb * LB;
+    const int anti = p->s0_antisym, defl = nq == 4, skip = anti && !rainflow;
+    const __m256d kk = _mm256_set1_pd((double)k), half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+    const __m256d tlo = _mm256_set1_pd(1e-150), thi = _mm256_set1_pd(1e150), cm = _mm256_set1_pd(1.0 - 1e-10);
+    for (size_t b = 0; b < nb; b++) {
+        __m256d ax = zero, ay = zero, az = zero, aw = zero;
+        if (Cs) {
+            __m256d f = _mm256_broadcast_sd(fr);
+            ax = _mm256_mul_pd(f, _mm256_loadu_pd(g));
+            ay = _mm256_mul_pd(f, _mm256_loadu_pd(g + LB));
+            az = _mm256_mul_pd(f, _mm256_loadu_pd(g + 2 * LB));
+            if (defl) aw = _mm256_mul_pd(f, _mm256_loadu_pd(g + 3 * LB));
+            g += gstep;
+            for (size_t c = 1; c < Cs; c++, g += gstep) {
+                f = _mm256_broadcast_sd(fr + c);
+                ax = _mm256_add_pd(ax, _mm256_mul_pd(f, _mm256_loadu_pd(g)));
+                ay = _mm256_add_pd(ay, _mm256_mul_pd(f, _mm256_loadu_pd(g + LB)));
+                az = _mm256_add_pd(az, _mm256_mul_pd(f, _mm256_loadu_pd(g + 2 * LB)));
+                if (defl) aw = _mm256_add_pd(aw, _mm256_mul_pd(f, _mm256_loadu_pd(g + 3 * LB)));
+            }
+        } /* else no axle on the model: o = +0 (superpose's memset) */
+        if (defl) {
+            __m256d pv = _mm256_loadu_pd(pw + b * LB);
+            _mm256_storeu_pd(pw + b * LB, _mm256_blendv_pd(pv, aw, _mm256_cmp_pd(aw, pv, _CMP_GT_OQ)));
+        }
+        const double *s0 = w->s0k + b * 6 * LB;
+        const __m256d xb = _mm256_add_pd(_mm256_loadu_pd(s0), ax), yb = _mm256_add_pd(_mm256_loadu_pd(s0 + LB), ay),
+                      zb = _mm256_add_pd(_mm256_loadu_pd(s0 + 2 * LB), az);
+        const __m256d db = _mm256_mul_pd(half, _mm256_sub_pd(xb, yb)), mb = _mm256_mul_pd(half, _mm256_add_pd(xb, yb));
+        const __m256d arg = _mm256_add_pd(_mm256_mul_pd(db, db), _mm256_mul_pd(zb, zb));
+        const size_t a0 = blo[b];
+        double *restrict t = T + (a0 * nb + b) * 4 * LB;
+        __m256d pb = _mm256_loadu_pd(t), pt = _mm256_loadu_pd(t + LB);
+        if (skip && a0 == bhi[b]) {
+            const __m256d tm = _mm256_min_pd(_mm256_sub_pd(pb, mb), _mm256_add_pd(pt, mb));
+            const __m256d ok = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(tm, tlo, _CMP_GT_OQ), _mm256_cmp_pd(tm, thi, _CMP_LT_OQ)),
+                                             _mm256_cmp_pd(arg, _mm256_mul_pd(_mm256_mul_pd(tm, tm), cm), _CMP_LT_OQ));
+            if (_mm256_movemask_pd(ok) == 0xF) continue;
+        }
+        __m256d s1b, s1t;
+        if (anti) {
+            const __m256d sq = _mm256_sqrt_pd(arg);
+            s1b = _mm256_add_pd(mb, sq);
+            s1t = _mm256_sub_pd(sq, mb);
+        } else {
+            const __m256d xt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 3 * LB), ax),
+                          yt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 4 * LB), ay),
+                          zt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 5 * LB), az);
+            const __m256d dt = _mm256_mul_pd(half, _mm256_sub_pd(xt, yt));
+            s1b = _mm256_add_pd(mb, _mm256_sqrt_pd(arg));
+            s1t = _mm256_add_pd(_mm256_mul_pd(half, _mm256_add_pd(xt, yt)),
+                                _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dt, dt), _mm256_mul_pd(zt, zt))));
+        }
+        if (rainflow) {
+            _mm256_storeu_pd(svb + b * LB, s1b);
+            _mm256_storeu_pd(svt + b * LB, s1t);
+        }
+        if (a0 == bhi[b]) {
+            const __m256d nwb = _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ), nwt = _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ);
+            _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
+            _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
+            _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
+            _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
+        } else {
+            const double i0 = (double)(b * LB);
+            const __m256d lane = _mm256_set_pd(i0 + 3.0, i0 + 2.0, i0 + 1.0, i0);
+            for (size_t a = a0; a <= bhi[b]; a++) {
+                t = T + (a * nb + b) * 4 * LB;
+                pb = _mm256_loadu_pd(t);
+                pt = _mm256_loadu_pd(t + LB);
+                const __m256d in = _mm256_and_pd(_mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a]), _CMP_GE_OQ),
+                                                 _mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a + 1]), _CMP_LT_OQ));
+                const __m256d nwb = _mm256_and_pd(in, _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ)),
+                              nwt = _mm256_and_pd(in, _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ));
+                _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
+                _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
+                _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
+                _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
+            }
+        }
+    }
+}
+#endif
+
 /* The interpolation weights of every axle at x = k dstep + m dsi (made once per chunk and
  * position: they do not depend on the row). */
 static const pos_w *pos_weights(const pd_damage_plan *p, pd_damage_workspace *w, const pd_damage_batch *b,
@@ -880,7 +1103,8 @@ static void tap_step(const pd_damage_plan *p, const pd_damage_workspace *w, cons
     for (size_t i = 0; i < P; i++) {
         double a[4] = { 0.0, 0.0, 0.0, 0.0 };
         for (size_t cc = 0; cc < C; cc++)
-            for (size_t q = 0; q < p->nq; q++) a[q] += fr[cc] * w->G[cc * R + q * P + i];
+            for (size_t q = 0; q < p->nq; q++)
+                a[q] += fr[cc] * w->G[PD_DMG_AVX ? ((i / LB * C + cc) * p->nq + q) * LB + i % LB : cc * R + q * P + i];
         double xb = p->s0b[i] + a[0], yb = p->s0b[P + i] + a[1], zb = p->s0b[2 * P + i] + a[2];
         double xt = p->s0t[i] - a[0], yt = p->s0t[P + i] - a[1], zt = p->s0t[2 * P + i] - a[2];
         if (c->t_bottom) {
@@ -909,6 +1133,20 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
     if (rc) return rc;
     /* tracking arrays of the axles this vehicle has (owner slots of axles >= A would never be read) */
     w->ntrk = (size_t)T_OWN + 4 * A;
+    const size_t nbk = (P + LB - 1) / LB; /* AVX kernel: blocks of LB points */
+#if PD_DMG_AVX
+    (void)build_G; /* the portable kernel: compiled (and warned about) everywhere, used without AVX */
+    (void)row_kernel;
+#endif
+    if (PD_DMG_AVX) {
+        w->wt_row = (4 * A + 1) * nbk * LB;
+        for (size_t r = 0; r < nrow; r++) {
+            double *t = w->wt + r * w->wt_row;
+            for (size_t ab = 0; ab < A * nbk; ab++)
+                for (size_t q = 0; q < 4 * LB; q++) t[ab * 4 * LB + q] = q < 2 * LB ? -HUGE_VAL : 0.0;
+            for (size_t i = 0; i < nbk * LB; i++) t[4 * A * nbk * LB + i] = -HUGE_VAL;
+        }
+    }
     for (size_t r = 0; r < nrow; r++) {
         for (int t = 0; t < (int)w->ntrk; t++) {
             double *a = TRK(w, P, r, t), v = (t == T_KB || t == T_KT) ? 0.0 : -HUGE_VAL;
@@ -946,7 +1184,11 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
         for (size_t a = 0; a < A; a++)
             if (axle_on(p, gi[a], gw[a])) on[non++] = a;
         const size_t Cs = non * g->nside; /* columns of this step */
+#if PD_DMG_AVX
+        build_G_avx(p, g, c->j, gi, (const double(*)[4])gw, on, non, w->G);
+#else
         build_G(p, g, c->j, gi, (const double(*)[4])gw, on, non, w->G);
+#endif
         /* F: dynamic rows (history i, pass) then static rows */
         for (size_t i = 0; i < nb; i++) {
             size_t h = c->hist[i];
@@ -990,15 +1232,50 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
             sg[q + 1] = lo;
         }
         sg[A] = P;
+#if PD_DMG_AVX
+        /* owners of each block's first and last point */
+        size_t *blo = w->bown, *bhi = w->bown + nbk;
+        for (size_t bk = 0; bk < nbk; bk++) {
+            size_t i1 = (bk + 1) * LB < P ? (bk + 1) * LB : P;
+            blo[bk] = owner_of(sg, bk * LB);
+            bhi[bk] = owner_of(sg, i1 - 1);
+        }
+#endif
         double t0 = now_s();
         trows += t0 - tr0;
+#if PD_DMG_AVX
+        for (size_t r = 0; r < nrow; r++) {
+            row_kernel_avx(p, w, r, k, C, Cs, rainflow, A, sg, blo, bhi);
+            if (rainflow) {
+                double *hb = w->hist + r * 2 * P * K;
+                for (size_t i = 0; i < P; i++) {
+                    hb[i * K + k] = w->buf[i];
+                    hb[(P + i) * K + k] = w->buf[nbk * LB + i];
+                }
+            }
+        }
+#else
         for (size_t r = 0; r < nrow; r++) row_kernel(p, w, r, k, K, C, Cs, rainflow, A, sg);
+#endif
         tk += now_s() - t0;
         if (c->tap) tap_step(p, w, c, k, Cs);
         w->st.flops += (double)nrow * flops_row_step(p, Cs);
     }
     w->st.seconds_gemm += tk;
     w->st.seconds_rows += trows;
+    if (PD_DMG_AVX) /* the AVX kernel's tracking into the TRK arrays */
+        for (size_t r = 0; r < nrow; r++) {
+            const double *t = w->wt + r * w->wt_row;
+            for (size_t a = 0; a < A; a++)
+                for (int q = 0; q < 4; q++) {
+                    double *d = TRK(w, P, r, T_O(a, q));
+                    for (size_t i = 0; i < P; i++) d[i] = t[((a * nbk + i / LB) * 4 + (size_t)q) * LB + i % LB];
+                }
+            if (p->opt.deflection) {
+                double *d = TRK(w, P, r, T_PKW);
+                for (size_t i = 0; i < P; i++) d[i] = t[4 * A * nbk * LB + i];
+            }
+        }
     double tp0 = now_s();
     polish_rows(p, w, b, g, c->j, nrow, rainflow);
     w->st.seconds_refine += now_s() - tp0;
