@@ -23,7 +23,10 @@
  * damage per pass of a point is the mean over its slab passes.
  * This file is compiled for the machine's vector ISA (host/damage/module.cmake), like the simd
  * vehicle backend, with strict IEEE (no FMA contraction) and a fixed summation order: results
- * do not depend on the chunking of histories.
+ * do not depend on the chunking of histories. With AVX the per-step kernel is row_kernel_avx
+ * (intrinsics, 4 points per vector: superposition fused with the principal stresses and the
+ * peak tracking, G and the tracking arrays in lane-block layouts, two rows per load of G); else
+ * superpose + row_kernel. Both give the same bits (the same operations per point, in order).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -65,7 +68,7 @@ struct pd_damage_workspace {
     pd_context *ctx;
     size_t cap_rows, cap_C, cap_hist, cap_K, cap_n;
     double *F, *G;            /* [rows][C], [C][R] */
-    double *buf;              /* [6][P] + 8: one row's responses and principal stresses (L1) */
+    double *buf;              /* [6][P] + 16: one row's responses and principal stresses (L1) */
     /* AVX kernel (PD_DMG_AVX): points in nb = ceil(P / LB) blocks of LB lanes (the lanes past P
      * are padding: zero influence and initial stress, never read back) */
     double *s0k;              /* [nb][6][LB]: initial stress bottom x, y, xy then top x, y, xy */
@@ -225,7 +228,7 @@ static int ws_reserve(pd_damage_workspace *w, size_t rows, size_t C, size_t K, i
         w->rowmax = pd_malloc(ctx, r * sizeof *w->rowmax);
         w->wmax = pd_malloc(ctx, r * sizeof *w->wmax);
         w->rowstep = pd_malloc(ctx, r * sizeof *w->rowstep);
-        w->buf = pd_malloc(ctx, (6 * p->P + 2 * LB) * sizeof *w->buf);
+        w->buf = pd_malloc(ctx, (6 * p->P + 4 * LB) * sizeof *w->buf);
         w->row_h = pd_malloc(ctx, r * sizeof *w->row_h);
         w->row_pass = pd_malloc(ctx, r * sizeof *w->row_pass);
         w->row_mu = pd_malloc(ctx, r * sizeof *w->row_mu);
@@ -657,114 +660,129 @@ static size_t owner_of(const size_t *seg, size_t i)
     return a;
 }
 
+/* What follows the superposition of one row at block b (ax .. aw: its responses): see
+ * row_kernel_avx. T: the row's tracking (wt), sv: its rainflow values [2][nb LB]. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void block_tail(const pd_damage_plan *p, const pd_damage_workspace *w, double *restrict T,
+                              double *restrict sv, size_t b, size_t A, const size_t *seg, size_t a0, size_t a1,
+                              int rainflow, __m256d kk, __m256d ax, __m256d ay, __m256d az, __m256d aw)
+{
+    const size_t nb = (p->P + LB - 1) / LB;
+    const __m256d half = _mm256_set1_pd(0.5);
+    if (p->nq == 4) { /* peak deflection */
+        double *restrict pw = T + (4 * A * nb + b) * LB;
+        const __m256d pv = _mm256_loadu_pd(pw);
+        _mm256_storeu_pd(pw, _mm256_blendv_pd(pv, aw, _mm256_cmp_pd(aw, pv, _CMP_GT_OQ)));
+    }
+    const double *s0 = w->s0k + b * 6 * LB;
+    const __m256d xb = _mm256_add_pd(_mm256_loadu_pd(s0), ax), yb = _mm256_add_pd(_mm256_loadu_pd(s0 + LB), ay),
+                  zb = _mm256_add_pd(_mm256_loadu_pd(s0 + 2 * LB), az);
+    const __m256d db = _mm256_mul_pd(half, _mm256_sub_pd(xb, yb)), mb = _mm256_mul_pd(half, _mm256_add_pd(xb, yb));
+    const __m256d arg = _mm256_add_pd(_mm256_mul_pd(db, db), _mm256_mul_pd(zb, zb));
+    double *restrict t = T + (a0 * nb + b) * 4 * LB;
+    __m256d pb = _mm256_loadu_pd(t), pt = _mm256_loadu_pd(t + LB);
+    __m256d s1b, s1t;
+    if (p->s0_antisym) {
+        const __m256d sq = _mm256_sqrt_pd(arg);
+        s1b = _mm256_add_pd(mb, sq);
+        s1t = _mm256_sub_pd(sq, mb);
+    } else {
+        const __m256d xt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 3 * LB), ax), yt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 4 * LB), ay),
+                      zt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 5 * LB), az);
+        const __m256d dt = _mm256_mul_pd(half, _mm256_sub_pd(xt, yt));
+        s1b = _mm256_add_pd(mb, _mm256_sqrt_pd(arg));
+        s1t = _mm256_add_pd(_mm256_mul_pd(half, _mm256_add_pd(xt, yt)),
+                            _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dt, dt), _mm256_mul_pd(zt, zt))));
+    }
+    if (rainflow) {
+        _mm256_storeu_pd(sv + b * LB, s1b);
+        _mm256_storeu_pd(sv + (nb + b) * LB, s1t);
+    }
+    if (a0 == a1) {
+        const __m256d nwb = _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ), nwt = _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ);
+        _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
+        _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
+        _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
+        _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
+        return;
+    }
+    const double i0 = (double)(b * LB);
+    const __m256d lane = _mm256_set_pd(i0 + 3.0, i0 + 2.0, i0 + 1.0, i0);
+    for (size_t a = a0; a <= a1; a++) {
+        t = T + (a * nb + b) * 4 * LB;
+        pb = _mm256_loadu_pd(t);
+        pt = _mm256_loadu_pd(t + LB);
+        const __m256d in = _mm256_and_pd(_mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a]), _CMP_GE_OQ),
+                                         _mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a + 1]), _CMP_LT_OQ));
+        const __m256d nwb = _mm256_and_pd(in, _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ)),
+                      nwt = _mm256_and_pd(in, _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ));
+        _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
+        _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
+        _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
+        _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
+    }
+}
+
 /* row_kernel in AVX, points in blocks of LB lanes, superposition fused with what follows (the
  * responses stay in registers): per block, the Cs columns o = f_0 G_0 + f_1 G_1 + ... (in order),
  * bottom = s0b + o, top = s0t - o, (4.12) on both surfaces, the running peaks and their steps of
  * the points' owner axles (blo[b] .. bhi[b]: the owners of the block's first and last point; a
  * block of several owners updates each owner's lanes only, by a lane mask in the blend), the
- * sigma_1 values of a rainflow row (buf: [2][nb LB]), the peak deflection. The operations per
- * point are row_kernel's (superpose + principal_antisym / the general form + track_peak).
- *
- * Peaks without rainflow (s0_antisym): a block whose owner's peaks cannot change skips the
- * square root and the stores. Exactness of the test: let mb, arg = fl(db db + zb zb) be the
- * computed values, pkb, pkt the current peaks, d1 = pkb - mb, d2 = pkt + mb (exact reals), and
- * t = min(fl(d1), fl(d2)), thr = fl(fl(t t) fl(c)) with c = 1 - 1e-10; the test is
- * 1e-150 < t < 1e150 and arg < thr, per lane. Then fl(d1), fl(d2) >= t > 0, so d1, d2 > 0 and
- * fl(di) <= di (1 + u), u = 2^-53; t t and thr are normal and finite (1e-300 < t t < 1e300), so
- * thr <= t^2 c (1 + u)^3 and sq = fl(sqrt(arg)) <= sqrt(arg) (1 + u) < t sqrt(c) (1 + u)^2.5
- * <= di (1 + u)^3.5 sqrt(c) < di, since (1 + u)^3.5 < 1 + 1e-15 and sqrt(c) < 1 - 4.9e-11 (the
- * margin 1e-10 is 1e5 times the rounding of these operations). So
- * mb + sq < pkb and sq - mb < pkt exactly, and as rounding is monotone and the peaks are
- * doubles, s1b = fl(mb + sq) <= pkb and s1t = fl(sq - mb) <= pkt: neither peak nor step changes
- * (track_peak updates on s > peak only). A lane whose mb is not finite has arg = inf or NaN and
- * fails the test (NaN compares false), as does a lane at its initial peak -inf. */
-static void row_kernel_avx(const pd_damage_plan *p, pd_damage_workspace *w, size_t r, size_t k, size_t C, size_t Cs,
-                           int rainflow, size_t A, const size_t *seg, const size_t *blo, const size_t *bhi)
+ * sigma_1 values of a rainflow row (buf: [2][nb LB] per row), the peak deflection. Rows r and
+ * r + 1 (nr = 2) share each load of G (the superposition of one row was bound by its loads). The
+ * operations per point are row_kernel's (superpose + principal_antisym / the general form +
+ * track_peak), so the results are its bits. */
+static void row_kernel_avx(const pd_damage_plan *p, pd_damage_workspace *w, size_t r, size_t nr, size_t k, size_t C,
+                           size_t Cs, int rainflow, size_t A, const size_t *seg, const size_t *blo, const size_t *bhi)
 {
     const size_t P = p->P, nb = (P + LB - 1) / LB, nq = p->nq, gstep = nq * LB;
-    const double *fr = w->F + r * C, *g = w->G;
-    double *restrict T = w->wt + r * w->wt_row;
-    double *restrict pw = T + 4 * A * nb * LB;
-    double *restrict svb = w->buf, *restrict svt = w->buf + nb * LB;
-    const int anti = p->s0_antisym, defl = nq == 4, skip = anti && !rainflow;
-    const __m256d kk = _mm256_set1_pd((double)k), half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
-    const __m256d tlo = _mm256_set1_pd(1e-150), thi = _mm256_set1_pd(1e150), cm = _mm256_set1_pd(1.0 - 1e-10);
+    const double *fr0 = w->F + r * C, *fr1 = fr0 + (nr > 1 ? C : 0);
+    double *restrict T0 = w->wt + r * w->wt_row, *restrict T1 = T0 + (nr > 1 ? w->wt_row : 0);
+    double *restrict sv0 = w->buf, *restrict sv1 = w->buf + 2 * nb * LB;
+    const int defl = nq == 4;
+    const __m256d kk = _mm256_set1_pd((double)k), zero = _mm256_setzero_pd();
+    const double *g = w->G;
     for (size_t b = 0; b < nb; b++) {
-        __m256d ax = zero, ay = zero, az = zero, aw = zero;
-        if (Cs) {
-            __m256d f = _mm256_broadcast_sd(fr);
-            ax = _mm256_mul_pd(f, _mm256_loadu_pd(g));
-            ay = _mm256_mul_pd(f, _mm256_loadu_pd(g + LB));
-            az = _mm256_mul_pd(f, _mm256_loadu_pd(g + 2 * LB));
-            if (defl) aw = _mm256_mul_pd(f, _mm256_loadu_pd(g + 3 * LB));
-            g += gstep;
-            for (size_t c = 1; c < Cs; c++, g += gstep) {
-                f = _mm256_broadcast_sd(fr + c);
-                ax = _mm256_add_pd(ax, _mm256_mul_pd(f, _mm256_loadu_pd(g)));
-                ay = _mm256_add_pd(ay, _mm256_mul_pd(f, _mm256_loadu_pd(g + LB)));
-                az = _mm256_add_pd(az, _mm256_mul_pd(f, _mm256_loadu_pd(g + 2 * LB)));
-                if (defl) aw = _mm256_add_pd(aw, _mm256_mul_pd(f, _mm256_loadu_pd(g + 3 * LB)));
+        __m256d ax = zero, ay = zero, az = zero, aw = zero, bx = zero, by = zero, bz = zero, bw = zero;
+        if (Cs) { /* else no axle on the model: o = +0 (superpose's memset) */
+            const double *gend = g + Cs * gstep;
+            __m256d f = _mm256_broadcast_sd(fr0), h = _mm256_broadcast_sd(fr1);
+            __m256d gx = _mm256_loadu_pd(g), gy = _mm256_loadu_pd(g + LB), gz = _mm256_loadu_pd(g + 2 * LB);
+            ax = _mm256_mul_pd(f, gx);
+            ay = _mm256_mul_pd(f, gy);
+            az = _mm256_mul_pd(f, gz);
+            bx = _mm256_mul_pd(h, gx);
+            by = _mm256_mul_pd(h, gy);
+            bz = _mm256_mul_pd(h, gz);
+            if (defl) {
+                __m256d gw = _mm256_loadu_pd(g + 3 * LB);
+                aw = _mm256_mul_pd(f, gw);
+                bw = _mm256_mul_pd(h, gw);
             }
-        } /* else no axle on the model: o = +0 (superpose's memset) */
-        if (defl) {
-            __m256d pv = _mm256_loadu_pd(pw + b * LB);
-            _mm256_storeu_pd(pw + b * LB, _mm256_blendv_pd(pv, aw, _mm256_cmp_pd(aw, pv, _CMP_GT_OQ)));
-        }
-        const double *s0 = w->s0k + b * 6 * LB;
-        const __m256d xb = _mm256_add_pd(_mm256_loadu_pd(s0), ax), yb = _mm256_add_pd(_mm256_loadu_pd(s0 + LB), ay),
-                      zb = _mm256_add_pd(_mm256_loadu_pd(s0 + 2 * LB), az);
-        const __m256d db = _mm256_mul_pd(half, _mm256_sub_pd(xb, yb)), mb = _mm256_mul_pd(half, _mm256_add_pd(xb, yb));
-        const __m256d arg = _mm256_add_pd(_mm256_mul_pd(db, db), _mm256_mul_pd(zb, zb));
-        const size_t a0 = blo[b];
-        double *restrict t = T + (a0 * nb + b) * 4 * LB;
-        __m256d pb = _mm256_loadu_pd(t), pt = _mm256_loadu_pd(t + LB);
-        if (skip && a0 == bhi[b]) {
-            const __m256d tm = _mm256_min_pd(_mm256_sub_pd(pb, mb), _mm256_add_pd(pt, mb));
-            const __m256d ok = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(tm, tlo, _CMP_GT_OQ), _mm256_cmp_pd(tm, thi, _CMP_LT_OQ)),
-                                             _mm256_cmp_pd(arg, _mm256_mul_pd(_mm256_mul_pd(tm, tm), cm), _CMP_LT_OQ));
-            if (_mm256_movemask_pd(ok) == 0xF) continue;
-        }
-        __m256d s1b, s1t;
-        if (anti) {
-            const __m256d sq = _mm256_sqrt_pd(arg);
-            s1b = _mm256_add_pd(mb, sq);
-            s1t = _mm256_sub_pd(sq, mb);
-        } else {
-            const __m256d xt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 3 * LB), ax),
-                          yt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 4 * LB), ay),
-                          zt = _mm256_sub_pd(_mm256_loadu_pd(s0 + 5 * LB), az);
-            const __m256d dt = _mm256_mul_pd(half, _mm256_sub_pd(xt, yt));
-            s1b = _mm256_add_pd(mb, _mm256_sqrt_pd(arg));
-            s1t = _mm256_add_pd(_mm256_mul_pd(half, _mm256_add_pd(xt, yt)),
-                                _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dt, dt), _mm256_mul_pd(zt, zt))));
-        }
-        if (rainflow) {
-            _mm256_storeu_pd(svb + b * LB, s1b);
-            _mm256_storeu_pd(svt + b * LB, s1t);
-        }
-        if (a0 == bhi[b]) {
-            const __m256d nwb = _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ), nwt = _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ);
-            _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
-            _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
-            _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
-            _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
-        } else {
-            const double i0 = (double)(b * LB);
-            const __m256d lane = _mm256_set_pd(i0 + 3.0, i0 + 2.0, i0 + 1.0, i0);
-            for (size_t a = a0; a <= bhi[b]; a++) {
-                t = T + (a * nb + b) * 4 * LB;
-                pb = _mm256_loadu_pd(t);
-                pt = _mm256_loadu_pd(t + LB);
-                const __m256d in = _mm256_and_pd(_mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a]), _CMP_GE_OQ),
-                                                 _mm256_cmp_pd(lane, _mm256_set1_pd((double)seg[a + 1]), _CMP_LT_OQ));
-                const __m256d nwb = _mm256_and_pd(in, _mm256_cmp_pd(s1b, pb, _CMP_GT_OQ)),
-                              nwt = _mm256_and_pd(in, _mm256_cmp_pd(s1t, pt, _CMP_GT_OQ));
-                _mm256_storeu_pd(t, _mm256_blendv_pd(pb, s1b, nwb));
-                _mm256_storeu_pd(t + LB, _mm256_blendv_pd(pt, s1t, nwt));
-                _mm256_storeu_pd(t + 2 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 2 * LB), kk, nwb));
-                _mm256_storeu_pd(t + 3 * LB, _mm256_blendv_pd(_mm256_loadu_pd(t + 3 * LB), kk, nwt));
+            const double *f0 = fr0 + 1, *f1 = fr1 + 1;
+            for (g += gstep; g < gend; g += gstep, f0++, f1++) {
+                f = _mm256_broadcast_sd(f0);
+                h = _mm256_broadcast_sd(f1);
+                gx = _mm256_loadu_pd(g);
+                gy = _mm256_loadu_pd(g + LB);
+                gz = _mm256_loadu_pd(g + 2 * LB);
+                ax = _mm256_add_pd(ax, _mm256_mul_pd(f, gx));
+                ay = _mm256_add_pd(ay, _mm256_mul_pd(f, gy));
+                az = _mm256_add_pd(az, _mm256_mul_pd(f, gz));
+                bx = _mm256_add_pd(bx, _mm256_mul_pd(h, gx));
+                by = _mm256_add_pd(by, _mm256_mul_pd(h, gy));
+                bz = _mm256_add_pd(bz, _mm256_mul_pd(h, gz));
+                if (defl) {
+                    __m256d gw = _mm256_loadu_pd(g + 3 * LB);
+                    aw = _mm256_add_pd(aw, _mm256_mul_pd(f, gw));
+                    bw = _mm256_add_pd(bw, _mm256_mul_pd(h, gw));
+                }
             }
         }
+        block_tail(p, w, T0, sv0, b, A, seg, blo[b], bhi[b], rainflow, kk, ax, ay, az, aw);
+        if (nr > 1) block_tail(p, w, T1, sv1, b, A, seg, blo[b], bhi[b], rainflow, kk, bx, by, bz, bw);
     }
 }
 #endif
@@ -1244,13 +1262,15 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
         double t0 = now_s();
         trows += t0 - tr0;
 #if PD_DMG_AVX
-        for (size_t r = 0; r < nrow; r++) {
-            row_kernel_avx(p, w, r, k, C, Cs, rainflow, A, sg, blo, bhi);
-            if (rainflow) {
-                double *hb = w->hist + r * 2 * P * K;
+        for (size_t r = 0; r < nrow; r += 2) {
+            size_t nr = nrow - r < 2 ? nrow - r : 2;
+            row_kernel_avx(p, w, r, nr, k, C, Cs, rainflow, A, sg, blo, bhi);
+            for (size_t u = 0; u < nr && rainflow; u++) {
+                double *hb = w->hist + (r + u) * 2 * P * K;
+                const double *sv = w->buf + u * 2 * nbk * LB;
                 for (size_t i = 0; i < P; i++) {
-                    hb[i * K + k] = w->buf[i];
-                    hb[(P + i) * K + k] = w->buf[nbk * LB + i];
+                    hb[i * K + k] = sv[i];
+                    hb[(P + i) * K + k] = sv[nbk * LB + i];
                 }
             }
         }
