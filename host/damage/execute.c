@@ -71,7 +71,8 @@ struct pd_damage_workspace {
     double *buf;              /* [6][P] + 16: one row's responses and principal stresses (L1) */
     /* AVX kernel (PD_DMG_AVX): points in nb = ceil(P / LB) blocks of LB lanes (the lanes past P
      * are padding: zero influence and initial stress, never read back) */
-    double *s0k;              /* [nb][6][LB]: initial stress bottom x, y, xy then top x, y, xy */
+    double *s0k;              /* [nb][6][LB]: condition stress bottom x, y, xy then top x, y, xy
+                               * (the plan's s0b, s0t, copied per chunk; padding lanes 0) */
     double *wt;               /* [rows][wt_row]: per owner axle a, block b the LB-lane vectors
                                * peak bottom, peak top, step bottom, step top at (a nb + b) 4 LB;
                                * then the peak deflection [nb][LB]; copied to the TRK arrays after
@@ -175,11 +176,6 @@ pd_status pd_damage_workspace_create(const pd_damage_plan *p, pd_damage_workspac
         pd_damage_workspace_destroy(w);
         return PD_ERR_NOMEM;
     }
-    for (size_t i = 0; i < p->P; i++)
-        for (size_t q = 0; q < 3; q++) {
-            w->s0k[((i / LB) * 6 + q) * LB + i % LB] = p->s0b[q * p->P + i];
-            w->s0k[((i / LB) * 6 + 3 + q) * LB + i % LB] = p->s0t[q * p->P + i];
-        }
     *out = w;
     return PD_OK;
 }
@@ -1157,6 +1153,13 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
     (void)row_kernel;
 #endif
     if (PD_DMG_AVX) {
+        /* the condition stress in blocks, from the plan at every chunk: a refresh or a condition
+         * switch of the plan (plan_update.c) keeps its workspaces */
+        for (size_t i = 0; i < P; i++)
+            for (size_t q = 0; q < 3; q++) {
+                w->s0k[((i / LB) * 6 + q) * LB + i % LB] = p->s0b[q * P + i];
+                w->s0k[((i / LB) * 6 + 3 + q) * LB + i % LB] = p->s0t[q * P + i];
+            }
         w->wt_row = (4 * A + 1) * nbk * LB;
         for (size_t r = 0; r < nrow; r++) {
             double *t = w->wt + r * w->wt_row;
