@@ -448,8 +448,7 @@ static void station_split(const run_geo *g, long s, long *sd, long *sm)
 /* Force of axle a of history h in slab pass `pass` at model force station s = sd ns + sm, the
  * global station pass ns + s clamped to the data (the same element as the clamp-then-divide
  * form, without a division per row). */
-static double station_force(const pd_damage_batch *b, const run_geo *g, size_t h, size_t pass, size_t a, long sd,
-                            long sm)
+static size_t station_offset(const run_geo *g, size_t pass, size_t a, long sd, long sm)
 {
     long slab = (long)pass + sd, k = sm;
     if (slab < 0) {
@@ -459,7 +458,13 @@ static double station_force(const pd_damage_batch *b, const run_geo *g, size_t h
         slab = (long)g->slabs - 1;
         k = (long)g->ns - 1;
     }
-    return b->forces_n[h][((size_t)slab * g->A + a) * g->ns + (size_t)k];
+    return ((size_t)slab * g->A + a) * g->ns + (size_t)k;
+}
+
+static double station_force(const pd_damage_batch *b, const run_geo *g, size_t h, size_t pass, size_t a, long sd,
+                            long sm)
+{
+    return b->forces_n[h][station_offset(g, pass, a, sd, sm)];
 }
 
 /* Superposition of one row: o[q][i] = sum_c f_c G[c][q][i], c = 0 .. C-1 in order, each term a
@@ -1418,17 +1423,25 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
 #else
         build_G(p, g, c->j, gi, (const double(*)[4])gw, on, non, w->G);
 #endif
-        /* F: dynamic rows (history i, pass) then static rows */
-        for (size_t i = 0; i < nb; i++) {
-            size_t h = c->hist[i];
-            double mu = c->mu[i];
-            for (size_t pass = 0; pass < npass; pass++) {
-                double *fr = w->F + (i * npass + pass) * C;
-                for (size_t qa = 0; qa < non; qa++) {
-                    size_t a = on[qa];
-                    double f = 0.0;
-                    for (int q = 0; q < 4; q++)
-                        if (fw[a][q] != 0.0) f += fw[a][q] * station_force(b, g, h, pass, a, fsd[a][q], fsm[a][q]);
+        /* F: dynamic rows (history i, pass) then static rows. Per (pass, axle) the stencil's
+         * force elements (station_offset: the same for every history) are found once; each
+         * history then sums its terms in stencil order from 0.0, skipping zero weights: the
+         * operations of the per-history form, so the same bits. */
+        for (size_t pass = 0; pass < npass; pass++)
+            for (size_t qa = 0; qa < non; qa++) {
+                size_t a = on[qa], off[4];
+                double wq[4];
+                int nt = 0;
+                for (int q = 0; q < 4; q++) {
+                    if (fw[a][q] == 0.0) continue;
+                    off[nt] = station_offset(g, pass, a, fsd[a][q], fsm[a][q]);
+                    wq[nt++] = fw[a][q];
+                }
+                for (size_t i = 0; i < nb; i++) {
+                    const double *fh = b->forces_n[c->hist[i]];
+                    double f = 0.0, mu = c->mu[i];
+                    for (int t = 0; t < nt; t++) f += wq[t] * fh[off[t]];
+                    double *fr = w->F + (i * npass + pass) * C;
                     if (g->nside == 1) fr[qa] = f;
                     else {
                         fr[2 * qa] = (1.0 - mu) * f;
@@ -1436,6 +1449,9 @@ static int run_chunk(const chunk *c, pd_damage_result *results, double *point_dy
                     }
                 }
             }
+        for (size_t i = 0; i < nb; i++) {
+            size_t h = c->hist[i];
+            double mu = c->mu[i];
             double *fs = w->F + (ndyn + i) * C;
             for (size_t qa = 0; qa < non; qa++) {
                 double f = b->static_n[h * A + on[qa]];
