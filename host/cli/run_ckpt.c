@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -265,6 +266,13 @@ pd_status pd_run_ckpt_begin(pd_context *ctx, const char *path, const pd_run_resu
     if (split_path(path, ck->dir, sizeof ck->dir, ck->base, sizeof ck->base) || !ck->base[0]) {
         snprintf(err, errlen, "--checkpoint %s: %s", path, ck->base[0] ? strerror(errno) : "no file name");
         return PD_ERR_IO;
+    }
+    /* FILE is replaced by rename at every checkpoint: a directory (or a device, a FIFO) in its place
+     * would fail only at the first checkpoint, mid-run; refuse it before anything runs */
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        snprintf(err, errlen, "--checkpoint %s: %s, not a file", path, S_ISDIR(sb.st_mode) ? "a directory" : "exists");
+        return PD_ERR_INVALID;
     }
     char lock[PATH_MAX + 600];
     snprintf(lock, sizeof lock, "%s/%s.lock", ck->dir, ck->base);

@@ -198,6 +198,11 @@ rowcase "a row file whose content changed" "$rb: its content differs from the ch
 rowcase "an index of row files with a gap" "row files leave out realizations \\[0, 1)" \
   "python3 -c \"import re; d = bytearray(open('ck2.h5', 'rb').read()); m = re.search(rb'0 [0-9]+ [0-9]+ [0-9a-f]{16} ck[.]h5[.]rows[.]0-', d); assert m; d[m.start()] = ord('1'); open('ck2.h5', 'wb').write(d)\""
 refuse "a row file given as the checkpoint" "a checkpoint_rows, not a checkpoint" --resume "$tmp/save2/$ra"
+# a directory where FILE would go: refused before anything runs (it would fail only at the first rename)
+mkdir -p "$tmp/ckdir"
+out=$(run --checkpoint "$tmp/ckdir" --out-dir "$tmp/xdir" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q "a directory, not a file" && [ -z "$(ls "$tmp/xdir" 2>/dev/null | grep -v lock)" ] &&
+  ok "--checkpoint DIR refused (exit 2, no outputs)" || bad "--checkpoint DIR: rc=$rc $out"
 # one process checkpoints into a FILE at a time (FILE.lock): a second run is refused (exit 1)
 "$PAVEDYN" run "$tmp/fleet.ini" --backend simd --batch 20 --quiet --checkpoint "$tmp/ckl.h5" --checkpoint-every 0.01 \
   --out-dir "$tmp/l1" > /dev/null 2>&1 &
